@@ -1,0 +1,201 @@
+//! Timoshenko beam element with 4 DOF per node (MODEL.md §3).
+//!
+//! Element DOF order `[x1, y1, θa1, θb1, x2, y2, θa2, θb2]`, where θa is the
+//! rotation about x (θa = −∂y/∂z, it pairs with y) and θb the rotation about
+//! y (θb = ∂x/∂z, it pairs with x). All matrices are built for the x–θb plane
+//! and mapped to the y–θa plane by the sign flip `S = diag(1, −1, 1, −1)`,
+//! which is exactly how the two planes of MODEL.md §3 differ.
+
+use nalgebra::{SMatrix, SVector};
+
+/// 8×8 element matrix.
+pub type Mat8 = SMatrix<f64, 8, 8>;
+/// 4×4 matrix of one bending plane `[w1, θ1, w2, θ2]`.
+pub type Mat4 = SMatrix<f64, 4, 4>;
+
+/// Element-local indices of the x–θb plane and the y–θa plane.
+const XB: [usize; 4] = [0, 3, 4, 7];
+const YA: [usize; 4] = [1, 2, 5, 6];
+
+/// Geometry and material of one beam element, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BeamSection {
+    /// Element length l (m).
+    pub length: f64,
+    /// Outer diameter D (m).
+    pub outer_diameter: f64,
+    /// Inner diameter d (m); 0 for a solid shaft.
+    pub inner_diameter: f64,
+    /// Young's modulus E (Pa).
+    pub youngs_modulus: f64,
+    /// Shear modulus G (Pa).
+    pub shear_modulus: f64,
+    /// Density ρ (kg/m³).
+    pub density: f64,
+}
+
+impl BeamSection {
+    /// Cross-section area A (m²).
+    pub fn area(&self) -> f64 {
+        let (d_o, d_i) = (self.outer_diameter, self.inner_diameter);
+        std::f64::consts::PI * (d_o * d_o - d_i * d_i) / 4.0
+    }
+
+    /// Diametral second moment of area I (m⁴).
+    pub fn second_moment(&self) -> f64 {
+        let (d_o, d_i) = (self.outer_diameter, self.inner_diameter);
+        std::f64::consts::PI * (d_o.powi(4) - d_i.powi(4)) / 64.0
+    }
+
+    /// Shear coefficient A_s/A of a hollow circular section (Hutchinson's
+    /// form used in MODEL.md §3): 0.9 solid, → 0.5 for a thin tube.
+    pub fn shear_coefficient(&self) -> f64 {
+        let (d_o, d_i) = (self.outer_diameter, self.inner_diameter);
+        1.0 / ((10.0 / 9.0) * (1.0 + 1.6 * d_o * d_i / (d_o * d_o + d_i * d_i)))
+    }
+
+    /// Shear deformation parameter Φ = 12 E I / (G A_s l²) (dimensionless).
+    pub fn shear_parameter(&self) -> f64 {
+        let a_s = self.shear_coefficient() * self.area();
+        12.0 * self.youngs_modulus * self.second_moment()
+            / (self.shear_modulus * a_s * self.length * self.length)
+    }
+
+    /// Element mass ρ A l (kg).
+    pub fn mass(&self) -> f64 {
+        self.density * self.area() * self.length
+    }
+
+    /// Stiffness matrix K (N/m, N, N·m per the DOF pair).
+    pub fn stiffness(&self) -> Mat8 {
+        let l = self.length;
+        let phi = self.shear_parameter();
+        let f = self.youngs_modulus * self.second_moment() / (l.powi(3) * (1.0 + phi));
+        let (a, b) = ((4.0 + phi) * l * l, (2.0 - phi) * l * l);
+        let s = 6.0 * l;
+        let plane = Mat4::new(
+            12.0, s, -12.0, s, //
+            s, a, -s, b, //
+            -12.0, -s, 12.0, -s, //
+            s, b, -s, a,
+        ) * f;
+        both_planes(&plane)
+    }
+
+    /// Consistent mass matrix M = M_T + M_R (kg, kg·m, kg·m²).
+    pub fn mass_matrix(&self) -> Mat8 {
+        both_planes(&(self.translational_mass() + self.rotary_inertia()))
+    }
+
+    /// Gyroscopic matrix G (kg·m²) for spin about +z, entering the equations
+    /// of motion as `M ü + (C + Ω G) u̇ + K u = f`. Skew-symmetric; it couples
+    /// θa with θb through the polar inertia 2ρI, with the same sign as a rigid
+    /// disk's `G[θa, θb] = +I_p` (Nelson 1980; Friswell et al. 2010, §5).
+    pub fn gyroscopic(&self) -> Mat8 {
+        // Rotations θa(z) = −N_θ S q_y and θb(z) = N_θ q_x share the x-plane
+        // slope shape functions N_θ, so G[y-plane, x-plane] = −2 S M_R.
+        let block = -2.0 * sign_flip() * self.rotary_inertia();
+        let mut g = Mat8::zeros();
+        for (i, &ri) in YA.iter().enumerate() {
+            for (j, &cj) in XB.iter().enumerate() {
+                g[(ri, cj)] = block[(i, j)];
+                g[(cj, ri)] = -block[(i, j)];
+            }
+        }
+        g
+    }
+
+    /// Translational mass of the x–θb plane (Przemieniecki's Timoshenko form).
+    fn translational_mass(&self) -> Mat4 {
+        let l = self.length;
+        let p = self.shear_parameter();
+        let f = self.mass() / (840.0 * (1.0 + p).powi(2));
+        let m1 = 312.0 + 588.0 * p + 280.0 * p * p;
+        let m2 = (44.0 + 77.0 * p + 35.0 * p * p) * l;
+        let m3 = 108.0 + 252.0 * p + 140.0 * p * p;
+        let m4 = (26.0 + 63.0 * p + 35.0 * p * p) * l;
+        let m5 = (8.0 + 14.0 * p + 7.0 * p * p) * l * l;
+        let m6 = (6.0 + 14.0 * p + 7.0 * p * p) * l * l;
+        Mat4::new(
+            m1, m2, m3, -m4, //
+            m2, m5, m4, -m6, //
+            m3, m4, m1, -m2, //
+            -m4, -m6, -m2, m5,
+        ) * f
+    }
+
+    /// Rotary inertia of the x–θb plane.
+    fn rotary_inertia(&self) -> Mat4 {
+        let l = self.length;
+        let p = self.shear_parameter();
+        let f = self.density * self.second_moment() / (30.0 * l * (1.0 + p).powi(2));
+        let r1 = 36.0;
+        let r2 = (3.0 - 15.0 * p) * l;
+        let r3 = (4.0 + 5.0 * p + 10.0 * p * p) * l * l;
+        let r4 = (-1.0 - 5.0 * p + 5.0 * p * p) * l * l;
+        Mat4::new(
+            r1, r2, -r1, r2, //
+            r2, r3, -r2, r4, //
+            -r1, -r2, r1, -r2, //
+            r2, r4, -r2, r3,
+        ) * f
+    }
+}
+
+/// `S = diag(1, −1, 1, −1)`: maps the x–θb plane form onto the y–θa plane.
+fn sign_flip() -> Mat4 {
+    Mat4::from_diagonal(&SVector::<f64, 4>::new(1.0, -1.0, 1.0, -1.0))
+}
+
+/// Places an x–θb plane matrix and its y–θa mirror `S P S` into an 8×8 matrix.
+fn both_planes(plane: &Mat4) -> Mat8 {
+    let s = sign_flip();
+    let mirrored = s * plane * s;
+    let mut out = Mat8::zeros();
+    for i in 0..4 {
+        for j in 0..4 {
+            out[(XB[i], XB[j])] = plane[(i, j)];
+            out[(YA[i], YA[j])] = mirrored[(i, j)];
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tube() -> BeamSection {
+        BeamSection {
+            length: 0.05,
+            outer_diameter: 0.03,
+            inner_diameter: 0.02,
+            youngs_modulus: 2.0e11,
+            shear_modulus: 2.0e11 / 2.6,
+            density: 7800.0,
+        }
+    }
+
+    #[test]
+    fn element_mass_sums_to_beam_mass() {
+        // A rigid translation in x carries the whole element mass.
+        let e = tube();
+        let mut u = SVector::<f64, 8>::zeros();
+        u[0] = 1.0;
+        u[4] = 1.0;
+        let m = (u.transpose() * e.mass_matrix() * u)[(0, 0)];
+        assert!((m - e.mass()).abs() < 1e-12 * e.mass());
+    }
+
+    #[test]
+    fn rigid_motions_are_strain_free() {
+        // Translation and a small rigid rotation about y: x = z θ, θb = θ.
+        let e = tube();
+        let mut u = SVector::<f64, 8>::zeros();
+        u[3] = 1.0;
+        u[4] = e.length;
+        u[7] = 1.0;
+        let f = e.stiffness() * u;
+        assert!(f.norm() < 1e-6 * e.stiffness().norm());
+    }
+}
