@@ -2,4 +2,9 @@
 //! dual-rotor-blade-casing (DRBC) finite-element model of Wang, Liu, Jiang
 //! and Behdinan (MSSP 118, 2019). SI units throughout.
 
+pub mod cli;
 pub mod fe;
+pub mod modal;
+pub mod model;
+pub mod plot;
+pub mod units;

@@ -1,3 +1,6 @@
-//! Finite elements: beam, disk and support matrices, and global assembly.
+//! Finite elements: beam and rigid-mass matrices, and global assembly.
 
+pub mod assembly;
 pub mod beam;
+
+pub use assembly::SystemMatrices;

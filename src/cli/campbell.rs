@@ -1,0 +1,102 @@
+//! `rubsim campbell`: Campbell diagram, critical speeds, plot and JSON.
+
+use std::path::PathBuf;
+
+use super::{ModelArg, check_speed_args, load_model};
+use crate::fe::SystemMatrices;
+use crate::modal::{Basis, Campbell, DEFAULT_BASIS, ReducedSystem};
+use crate::plot::{CampbellFigure, save};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    model: ModelArg,
+    /// Lowest inner-spool speed (rpm).
+    #[arg(long, default_value_t = 0.0)]
+    from: f64,
+    /// Highest inner-spool speed (rpm).
+    #[arg(long, default_value_t = 15000.0)]
+    to: f64,
+    /// Number of speeds, both ends included.
+    #[arg(long, default_value_t = 100)]
+    steps: usize,
+    /// Speed ratio κ = Ω2/Ω1.
+    #[arg(long, default_value_t = 1.6)]
+    ratio: f64,
+    /// Number of branches (lowest modes) to follow.
+    #[arg(long, default_value_t = 8)]
+    branches: usize,
+    /// Solve in the full basis instead of the reduced one.
+    #[arg(long)]
+    full: bool,
+    /// Plot file, `.png` or `.svg`.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Print the diagram as JSON instead of the critical-speed table.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    check_speed_args(a.from, a.ratio)?;
+    check_speed_args(a.to, a.ratio)?;
+    if a.to <= a.from {
+        anyhow::bail!(
+            "--to = {}: allowed: a speed above --from = {} (rpm)",
+            a.to,
+            a.from
+        );
+    }
+    if a.steps < 2 {
+        anyhow::bail!("--steps = {}: allowed: an integer ≥ 2", a.steps);
+    }
+    if a.branches == 0 {
+        anyhow::bail!("--branches = 0: allowed: an integer ≥ 1");
+    }
+    let model = load_model(a.model.model.as_deref())?;
+    let system = SystemMatrices::assemble(&model);
+    let reduced = ReducedSystem::new(&system, if a.full { Basis::Full } else { DEFAULT_BASIS });
+    let speeds: Vec<f64> = (0..a.steps)
+        .map(|k| a.from + (a.to - a.from) * k as f64 / (a.steps - 1) as f64)
+        .collect();
+    let campbell = Campbell::compute(&reduced, &speeds, a.ratio, a.branches);
+    if let Some(out) = &a.out {
+        let figure = CampbellFigure {
+            campbell: &campbell,
+            title: model.name.clone(),
+        };
+        save(out, &figure)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&campbell)?);
+    } else {
+        println!(
+            "model {}: κ = {}, {} speeds {}–{} rpm, {} basis modes (≤ {:.0} Hz)",
+            model.name,
+            a.ratio,
+            a.steps,
+            a.from,
+            a.to,
+            reduced.size(),
+            reduced.highest_frequency_hz()
+        );
+        println!(
+            "{:>12} {:>12} {:>10} {:>7} {:>9}",
+            "speed (rpm)", "freq (Hz)", "line", "branch", "whirl"
+        );
+        for k in &campbell.critical_speeds {
+            println!(
+                "{:>12.1} {:>12.3} {:>10} {:>7} {:>9}",
+                k.speed_rpm,
+                k.frequency_hz,
+                serde_json::to_value(k.excitation)?.as_str().unwrap_or(""),
+                k.branch + 1,
+                serde_json::to_value(k.whirl)?.as_str().unwrap_or("")
+            );
+        }
+        if let Some(out) = &a.out {
+            println!("plot: {}", out.display());
+        }
+    }
+    Ok(())
+}

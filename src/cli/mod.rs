@@ -1,0 +1,72 @@
+//! The `rubsim` command line: one module per subcommand.
+
+mod bench;
+mod campbell;
+mod modes;
+
+use std::path::{Path, PathBuf};
+
+use clap::{Parser, Subcommand};
+
+use crate::model::Model;
+
+/// The default DRBC model, built in so the binary works from any folder.
+pub const DEFAULT_MODEL: &str = include_str!("../../scenarios/models/drbc.toml");
+
+/// Synthetic blade-casing rub vibration data from the DRBC model.
+#[derive(Debug, Parser)]
+#[command(name = "rubsim", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Damped natural frequencies, damping ratios and whirl at one speed.
+    Modes(modes::Args),
+    /// Campbell diagram over a speed range, with critical speeds.
+    Campbell(campbell::Args),
+    /// Timing benchmarks (figures for BENCHMARKS.md).
+    Bench(bench::Args),
+}
+
+impl Cli {
+    /// Runs the chosen subcommand.
+    pub fn run(self) -> anyhow::Result<()> {
+        match self.command {
+            Command::Modes(a) => modes::run(a),
+            Command::Campbell(a) => campbell::run(a),
+            Command::Bench(a) => bench::run(a),
+        }
+    }
+}
+
+/// Loads the named model file, or the built-in default model.
+fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
+    Ok(match path {
+        Some(p) => Model::load(p)?,
+        None => Model::from_toml(
+            DEFAULT_MODEL,
+            Path::new("scenarios/models/drbc.toml (built in)"),
+        )?,
+    })
+}
+
+/// Model-file argument shared by the modal subcommands.
+#[derive(Debug, clap::Args)]
+struct ModelArg {
+    /// Model file (TOML); default: the built-in DRBC model.
+    model: Option<PathBuf>,
+}
+
+/// Rejects speeds and ratios no modal solve can take.
+fn check_speed_args(speed_rpm: f64, ratio: f64) -> anyhow::Result<()> {
+    if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {
+        anyhow::bail!("--speed = {speed_rpm}: allowed: a finite speed ≥ 0 (rpm)");
+    }
+    if !(ratio.is_finite() && ratio > 0.0) {
+        anyhow::bail!("--ratio = {ratio}: allowed: a finite speed ratio κ > 0");
+    }
+    Ok(())
+}

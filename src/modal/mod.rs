@@ -1,0 +1,15 @@
+//! Modal analysis: undamped modes, damped gyroscopic modes at speed in a
+//! reduced basis, whirl direction, Campbell diagram and critical speeds.
+
+pub mod campbell;
+pub mod reduced;
+pub mod undamped;
+pub mod whirl;
+
+pub use campbell::{Campbell, CriticalSpeed, Excitation};
+pub use reduced::{Basis, Mode, ReducedSystem, mac};
+pub use undamped::UndampedModes;
+pub use whirl::Whirl;
+
+/// Basis used unless the caller asks otherwise: undamped modes up to 5 kHz.
+pub const DEFAULT_BASIS: Basis = Basis::Cutoff(5000.0);

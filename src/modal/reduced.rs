@@ -1,0 +1,188 @@
+//! Damped, gyroscopic modes at speed, solved in a basis of undamped modes.
+//!
+//! With u = Φ_r q (Φ_r the r lowest mass-normalised modes) the equations
+//! become q̈ + D(Ω) q̇ + Λ q = 0, D = Φ_rᵀ (C + Ω1 G_inner + Ω2 G_outer) Φ_r.
+//! The first-order state z = [S q, q̇], S = diag(max(ω_r, 1 rad/s)), keeps
+//! both halves of the state matrix of the same magnitude, so the unbalanced
+//! eigensolver stays accurate. With every mode retained the transform is a
+//! similarity and the eigenvalues are those of the full 2n-state problem.
+
+use faer::{Mat, c64};
+
+use super::undamped::UndampedModes;
+use super::whirl::{Whirl, forward_fraction};
+use crate::fe::assembly::SystemMatrices;
+
+/// How many undamped modes span the reduced basis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Basis {
+    /// Every mode: exact, the cost of the full problem.
+    Full,
+    /// The modes with natural frequency up to this value (Hz).
+    Cutoff(f64),
+    /// The r lowest modes.
+    Modes(usize),
+}
+
+/// One damped mode at a given speed.
+#[derive(Debug, Clone)]
+pub struct Mode {
+    /// Damped natural frequency ω_d / 2π (Hz).
+    pub frequency_hz: f64,
+    /// Damping ratio ζ = −Re λ / |λ| (dimensionless).
+    pub damping_ratio: f64,
+    /// Eigenvalue λ = −ζω_n + iω_d (rad/s).
+    pub eigenvalue: c64,
+    /// Whirl direction relative to the spin (+z).
+    pub whirl: Whirl,
+    /// Share of the forward circular component in the translations (0…1).
+    pub forward_fraction: f64,
+    /// Physical mode shape over all DOF, scaled so the largest translation
+    /// is 1 with zero phase (dimensionless, relative).
+    pub shape: Vec<c64>,
+    /// The same mode in the reduced (modal) coordinates, for MAC tracking.
+    pub coords: Vec<c64>,
+}
+
+/// The system projected on an undamped-mode basis, ready for any speed.
+#[derive(Debug, Clone)]
+pub struct ReducedSystem {
+    basis: Mat<f64>,
+    omega_squared: Vec<f64>,
+    scale: Vec<f64>,
+    damping: Mat<f64>,
+    gyro_inner: Mat<f64>,
+    gyro_outer: Mat<f64>,
+}
+
+impl ReducedSystem {
+    /// Projects the system matrices on the chosen basis.
+    pub fn new(system: &SystemMatrices, basis: Basis) -> ReducedSystem {
+        let modes = UndampedModes::new(&system.mass, &system.stiffness);
+        let n = modes.omega.len();
+        let r = match basis {
+            Basis::Full => n,
+            Basis::Modes(r) => r.clamp(1, n),
+            Basis::Cutoff(hz) => {
+                let w = hz * std::f64::consts::TAU;
+                modes.omega.iter().filter(|&&o| o <= w).count().max(1)
+            }
+        };
+        let phi = modes.shapes.subcols(0, r).to_owned();
+        let project = |a: &Mat<f64>| phi.transpose() * a * &phi;
+        ReducedSystem {
+            damping: project(&system.damping),
+            gyro_inner: project(&system.gyro_inner),
+            gyro_outer: project(&system.gyro_outer),
+            omega_squared: modes.omega_squared[..r].to_vec(),
+            scale: modes.omega[..r].iter().map(|w| w.max(1.0)).collect(),
+            basis: phi,
+        }
+    }
+
+    /// Number of retained modes r.
+    pub fn size(&self) -> usize {
+        self.omega_squared.len()
+    }
+
+    /// Highest retained undamped natural frequency (Hz).
+    pub fn highest_frequency_hz(&self) -> f64 {
+        self.omega_squared
+            .last()
+            .map_or(0.0, |w2| w2.max(0.0).sqrt())
+            / std::f64::consts::TAU
+    }
+
+    /// The `count` lowest damped modes (positive ω_d) at inner speed Ω1
+    /// (rad/s) and speed ratio κ (Ω2 = κ Ω1), ascending in frequency.
+    /// Overdamped (real) eigenvalues are not modes and are left out.
+    pub fn modes_at(&self, omega_inner: f64, ratio: f64, count: usize) -> Vec<Mode> {
+        let r = self.size();
+        let d = &self.damping
+            + omega_inner * &self.gyro_inner
+            + (ratio * omega_inner) * &self.gyro_outer;
+        let a = Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
+            (true, true) => 0.0,
+            (true, false) => {
+                if j - r == i {
+                    self.scale[i]
+                } else {
+                    0.0
+                }
+            }
+            (false, true) => {
+                if i - r == j {
+                    -self.omega_squared[j] / self.scale[j]
+                } else {
+                    0.0
+                }
+            }
+            (false, false) => -d[(i - r, j - r)],
+        });
+        let evd = a
+            .eigen()
+            .expect("eigenproblem of a finite state matrix converges");
+        let values = evd.S().column_vector();
+        let vectors = evd.U();
+        let mut order: Vec<usize> = (0..2 * r)
+            .filter(|&k| values[k].im > 1e-9 * (1.0 + values[k].norm()))
+            .collect();
+        order.sort_by(|&p, &q| values[p].im.total_cmp(&values[q].im));
+        order.truncate(count);
+        order
+            .into_iter()
+            .map(|k| {
+                let coords: Vec<c64> = (0..r).map(|i| vectors[(i, k)] / self.scale[i]).collect();
+                self.mode(values[k], coords)
+            })
+            .collect()
+    }
+
+    fn mode(&self, eigenvalue: c64, coords: Vec<c64>) -> Mode {
+        let n = self.basis.nrows();
+        let mut shape: Vec<c64> = (0..n)
+            .map(|i| {
+                coords
+                    .iter()
+                    .enumerate()
+                    .fold(c64::new(0.0, 0.0), |acc, (j, q)| {
+                        acc + *q * self.basis[(i, j)]
+                    })
+            })
+            .collect();
+        normalise(&mut shape);
+        let fwd = forward_fraction(&shape);
+        Mode {
+            frequency_hz: eigenvalue.im / std::f64::consts::TAU,
+            damping_ratio: -eigenvalue.re / eigenvalue.norm(),
+            eigenvalue,
+            whirl: Whirl::from_forward_fraction(fwd),
+            forward_fraction: fwd,
+            shape,
+            coords,
+        }
+    }
+}
+
+/// Scales a shape so its largest translation is 1 with zero phase.
+fn normalise(shape: &mut [c64]) {
+    let peak = shape
+        .chunks(crate::model::DOF_PER_NODE)
+        .flat_map(|node| node[..2].iter().copied())
+        .max_by(|a, b| a.norm().total_cmp(&b.norm()));
+    if let Some(p) = peak.filter(|p| p.norm() > 0.0) {
+        let inv = p.inv();
+        shape.iter_mut().for_each(|v| *v *= inv);
+    }
+}
+
+/// Modal assurance criterion |aᴴb|² / (aᴴa · bᴴb) of two complex vectors.
+pub fn mac(a: &[c64], b: &[c64]) -> f64 {
+    let dot = a
+        .iter()
+        .zip(b)
+        .fold(c64::new(0.0, 0.0), |acc, (x, y)| acc + x.conj() * y);
+    let na: f64 = a.iter().map(|x| x.norm_sqr()).sum();
+    let nb: f64 = b.iter().map(|x| x.norm_sqr()).sum();
+    dot.norm_sqr() / (na * nb)
+}

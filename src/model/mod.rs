@@ -1,0 +1,182 @@
+//! The checked rotor–casing model: nodes, beam elements, disks, blades,
+//! supports and damping, with 0-based node indices and SI units.
+//!
+//! A model is read from a TOML model file ([`file::ModelFile`]) and checked
+//! by [`validate`]; the rest of rubsim only sees [`Model`].
+
+pub mod error;
+pub mod file;
+mod refine;
+mod validate;
+
+use std::path::Path;
+
+pub use error::ModelError;
+pub use file::{ComponentKind, DampingSpec};
+
+use crate::fe::beam::BeamSection;
+
+/// Lateral DOF per node: `[x, y, θa, θb]`.
+pub const DOF_PER_NODE: usize = 4;
+
+/// Which speed a rotating part follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spool {
+    /// Inner (low-pressure) spool, speed Ω1.
+    Inner,
+    /// Outer (high-pressure) spool, speed Ω2 = κ Ω1.
+    Outer,
+}
+
+/// A chain of beam elements between consecutive nodes.
+#[derive(Debug, Clone)]
+pub struct Component {
+    /// Name from the model file.
+    pub name: String,
+    /// The spool it spins with, or `None` for a non-rotating structure.
+    pub spool: Option<Spool>,
+    /// Index of its first node (0-based).
+    pub first_node: usize,
+    /// Its elements in order; element e joins nodes first_node+e and +e+1.
+    pub elements: Vec<BeamSection>,
+}
+
+impl Component {
+    /// Number of nodes of the chain.
+    pub fn node_count(&self) -> usize {
+        self.elements.len() + 1
+    }
+
+    /// Node indices (0-based) of the chain.
+    pub fn nodes(&self) -> std::ops::Range<usize> {
+        self.first_node..self.first_node + self.node_count()
+    }
+}
+
+/// Rigid inertia lumped at a node: a disk, or a blade row.
+#[derive(Debug, Clone)]
+pub struct RigidMass {
+    /// Name from the model file.
+    pub name: String,
+    /// Node index (0-based).
+    pub node: usize,
+    /// Mass m (kg).
+    pub mass: f64,
+    /// Diametral moment of inertia I_d (kg·m²).
+    pub diametral_inertia: f64,
+    /// Polar moment of inertia I_p (kg·m²).
+    pub polar_inertia: f64,
+}
+
+/// A blade row: the rub model needs its count; its inertia is a [`RigidMass`].
+#[derive(Debug, Clone)]
+pub struct BladeRow {
+    /// Name from the model file.
+    pub name: String,
+    /// Node index (0-based).
+    pub node: usize,
+    /// Number of blades N.
+    pub count: usize,
+    /// Mass of one blade (kg).
+    pub blade_mass: f64,
+    /// Radius of the lumped blade masses (m).
+    pub radius: f64,
+}
+
+/// A translational spring–damper.
+#[derive(Debug, Clone)]
+pub struct Support {
+    /// Name from the model file.
+    pub name: String,
+    /// First node (0-based).
+    pub node: usize,
+    /// Second node (0-based), `None` for ground.
+    pub to: Option<usize>,
+    /// Stiffness in x and y (N/m).
+    pub stiffness: [f64; 2],
+    /// Damping in x and y (N·s/m).
+    pub damping: [f64; 2],
+}
+
+/// A checked model.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Name from the model file.
+    pub name: String,
+    /// Axial position z of every node (m).
+    pub node_z: Vec<f64>,
+    /// Beam chains in node order.
+    pub components: Vec<Component>,
+    /// Rigid disks.
+    pub disks: Vec<RigidMass>,
+    /// Blade rows.
+    pub blade_rows: Vec<BladeRow>,
+    /// Supports.
+    pub supports: Vec<Support>,
+    /// Structural damping.
+    pub damping: DampingSpec,
+}
+
+impl Model {
+    /// Reads and checks a model file.
+    pub fn load(path: &Path) -> Result<Model, ModelError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml(&text, path)
+    }
+
+    /// Parses and checks model-file text; `path` only names it in errors.
+    pub fn from_toml(text: &str, path: &Path) -> Result<Model, ModelError> {
+        let spec = validate::parse(text, path)?;
+        validate::check(&spec, path)
+    }
+
+    /// Number of nodes.
+    pub fn node_count(&self) -> usize {
+        self.node_z.len()
+    }
+
+    /// Number of lateral DOF (4 per node).
+    pub fn dof_count(&self) -> usize {
+        DOF_PER_NODE * self.node_count()
+    }
+
+    /// The component a node belongs to.
+    pub fn component_of(&self, node: usize) -> &Component {
+        self.components
+            .iter()
+            .find(|c| c.nodes().contains(&node))
+            .expect("every node belongs to a component (checked on load)")
+    }
+
+    /// Disks and blade rows as rigid masses, in that order.
+    pub fn rigid_masses(&self) -> impl Iterator<Item = RigidMass> + '_ {
+        self.disks
+            .iter()
+            .cloned()
+            .chain(self.blade_rows.iter().map(BladeRow::rigid_mass))
+    }
+
+    /// The same model with every beam element split into `factor` equal
+    /// elements (for mesh-convergence studies); node references follow.
+    pub fn refined(&self, factor: usize) -> Model {
+        refine::refine(self, factor)
+    }
+}
+
+impl BladeRow {
+    /// N point masses m_b at radius r_b: N m_b, I_p = N m_b r_b², I_d = I_p/2.
+    pub fn rigid_mass(&self) -> RigidMass {
+        let mass = self.count as f64 * self.blade_mass;
+        let polar = mass * self.radius * self.radius;
+        RigidMass {
+            name: self.name.clone(),
+            node: self.node,
+            mass,
+            diametral_inertia: polar / 2.0,
+            polar_inertia: polar,
+        }
+    }
+}

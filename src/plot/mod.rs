@@ -1,0 +1,62 @@
+//! Figures as PNG or SVG, chosen by the output file's extension.
+//!
+//! Text needs a font: DejaVu Sans (the `dejavu` crate) is embedded and
+//! registered once, so plots render the same on every machine.
+
+mod campbell;
+
+pub use campbell::CampbellFigure;
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Something drawable on any plotters backend.
+pub trait Figure {
+    /// Pixel size (width, height).
+    fn size(&self) -> (u32, u32);
+    /// Draws onto `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>;
+}
+
+/// Writes a figure to `path`: `.png` or `.svg`.
+pub fn save(path: &Path, figure: &impl Figure) -> anyhow::Result<()> {
+    register_font();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("png") => {
+            let root = BitMapBackend::new(path, figure.size()).into_drawing_area();
+            figure.draw(&root)?;
+            root.present()
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+        }
+        Some("svg") => {
+            let root = SVGBackend::new(path, figure.size()).into_drawing_area();
+            figure.draw(&root)?;
+            root.present()
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+        }
+        _ => anyhow::bail!(
+            "{}: output file extension: allowed: .png or .svg",
+            path.display()
+        ),
+    }
+}
+
+/// Turns a plotters drawing error into an anyhow error.
+fn drawing<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> anyhow::Error {
+    anyhow::anyhow!("drawing failed: {e}")
+}
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular())
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font is a valid font"));
+    });
+}
