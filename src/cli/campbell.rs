@@ -2,9 +2,11 @@
 
 use std::path::PathBuf;
 
-use super::{ModelArg, check_speed_args, load_model};
+use std::fmt::Write as _;
+
+use super::{ModelArg, check_speed_args, emit, load_model};
 use crate::fe::SystemMatrices;
-use crate::modal::{Basis, Campbell, DEFAULT_BASIS, ReducedSystem};
+use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
 use crate::plot::{CampbellFigure, save};
 
 #[derive(Debug, clap::Args)]
@@ -23,8 +25,8 @@ pub struct Args {
     /// Speed ratio κ = Ω2/Ω1.
     #[arg(long, default_value_t = 1.6)]
     ratio: f64,
-    /// Number of branches (lowest modes) to follow.
-    #[arg(long, default_value_t = 8)]
+    /// Number of branches (lowest modes at the first speed) to follow.
+    #[arg(long, default_value_t = DEFAULT_BRANCHES)]
     branches: usize,
     /// Solve in the full basis instead of the reduced one.
     #[arg(long)]
@@ -38,6 +40,7 @@ pub struct Args {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let mut text = String::new();
     check_speed_args(a.from, a.ratio)?;
     check_speed_args(a.to, a.ratio)?;
     if a.to <= a.from {
@@ -68,9 +71,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         save(out, &figure)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&campbell)?);
+        writeln!(text, "{}", serde_json::to_string_pretty(&campbell)?)?;
     } else {
-        println!(
+        writeln!(
+            text,
             "model {}: κ = {}, {} speeds {}–{} rpm, {} basis modes (≤ {:.0} Hz)",
             model.name,
             a.ratio,
@@ -79,24 +83,26 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.to,
             reduced.size(),
             reduced.highest_frequency_hz()
-        );
-        println!(
+        )?;
+        writeln!(
+            text,
             "{:>12} {:>12} {:>10} {:>7} {:>9}",
             "speed (rpm)", "freq (Hz)", "line", "branch", "whirl"
-        );
+        )?;
         for k in &campbell.critical_speeds {
-            println!(
+            writeln!(
+                text,
                 "{:>12.1} {:>12.3} {:>10} {:>7} {:>9}",
                 k.speed_rpm,
                 k.frequency_hz,
                 serde_json::to_value(k.excitation)?.as_str().unwrap_or(""),
                 k.branch + 1,
                 serde_json::to_value(k.whirl)?.as_str().unwrap_or("")
-            );
+            )?;
         }
         if let Some(out) = &a.out {
-            println!("plot: {}", out.display());
+            writeln!(text, "plot: {}", out.display())?;
         }
     }
-    Ok(())
+    emit(&text)
 }

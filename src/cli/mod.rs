@@ -60,6 +60,17 @@ struct ModelArg {
     model: Option<PathBuf>,
 }
 
+/// Writes command output to stdout; a closed pipe (`rubsim … | head`) ends
+/// the output quietly instead of panicking.
+fn emit(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
+        _ => Ok(()),
+    }
+}
+
 /// Rejects speeds and ratios no modal solve can take.
 fn check_speed_args(speed_rpm: f64, ratio: f64) -> anyhow::Result<()> {
     if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {

@@ -2,7 +2,9 @@
 
 use serde::Serialize;
 
-use super::{ModelArg, load_model};
+use std::fmt::Write as _;
+
+use super::{ModelArg, emit, load_model};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Mode, ReducedSystem, Whirl};
 use crate::units::rad_per_s_from_rpm;
@@ -51,6 +53,7 @@ struct Report {
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
+    let mut text = String::new();
     super::check_speed_args(a.speed, a.ratio)?;
     let model = load_model(a.model.model.as_deref())?;
     let system = SystemMatrices::assemble(&model);
@@ -73,32 +76,35 @@ pub fn run(a: Args) -> anyhow::Result<()> {
                 .map(|(i, m)| record(i, m))
                 .collect(),
         };
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        writeln!(text, "{}", serde_json::to_string_pretty(&report)?)?;
     } else {
-        println!(
+        writeln!(
+            text,
             "model {}: {} DOF, {} basis modes, Ω1 = {} rpm, κ = {}",
             model.name,
             model.dof_count(),
             reduced.size(),
             a.speed,
             a.ratio
-        );
-        println!(
+        )?;
+        writeln!(
+            text,
             "{:>4} {:>12} {:>10} {:>9} {:>8}",
             "mode", "freq (Hz)", "zeta (%)", "whirl", "fwd"
-        );
+        )?;
         for (i, m) in modes.iter().enumerate() {
-            println!(
+            writeln!(
+                text,
                 "{:>4} {:>12.4} {:>10.4} {:>9} {:>8.3}",
                 i + 1,
                 m.frequency_hz,
                 100.0 * m.damping_ratio,
                 format!("{:?}", m.whirl).to_lowercase(),
                 m.forward_fraction
-            );
+            )?;
         }
     }
-    Ok(())
+    emit(&text)
 }
 
 fn record(index: usize, m: &Mode) -> ModeRecord {

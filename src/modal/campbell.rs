@@ -13,6 +13,12 @@ use crate::units::{hz_from_rpm, rad_per_s_from_rpm};
 /// crosses a higher one is still found among the candidates.
 const SPARE_MODES: usize = 6;
 
+/// At rest every whirl pair is degenerate and its eigenvectors arbitrary:
+/// the first speed is solved this fraction of the range higher, which
+/// splits each pair into a backward and a forward circular mode (and moves
+/// the frequencies by ~1e-7) so that every branch starts well defined.
+const START_OFFSET: f64 = 1e-6;
+
 /// Secant refinements of each critical speed.
 const CRITICAL_ITERATIONS: usize = 4;
 
@@ -89,8 +95,14 @@ impl Campbell {
     ) -> Campbell {
         let candidates = branches + SPARE_MODES;
         let mut tracked: Vec<Vec<Mode>> = Vec::with_capacity(speeds_rpm.len());
+        let range = speeds_rpm.last().unwrap_or(&0.0) - speeds_rpm.first().unwrap_or(&0.0);
         for (k, &rpm) in speeds_rpm.iter().enumerate() {
-            let modes = system.modes_at(rad_per_s_from_rpm(rpm), ratio, candidates);
+            let solve_rpm = if k == 0 {
+                rpm + START_OFFSET * range
+            } else {
+                rpm
+            };
+            let modes = system.modes_at(rad_per_s_from_rpm(solve_rpm), ratio, candidates);
             let next = match tracked.last() {
                 None if k == 0 => modes.into_iter().take(branches).collect(),
                 _ => follow(tracked.last().expect("previous speed"), modes),

@@ -13,6 +13,12 @@ use super::undamped::UndampedModes;
 use super::whirl::{Whirl, forward_fraction};
 use crate::fe::assembly::SystemMatrices;
 
+/// Modes damped more than this are not reported: in the full basis the
+/// stiffness-proportional damping makes the modes above ~50 kHz nearly
+/// critically damped, with small imaginary parts that would otherwise sort
+/// among the low whirl modes. (Dimensionless.)
+pub const MAX_DAMPING_RATIO: f64 = 0.5;
+
 /// How many undamped modes span the reduced basis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Basis {
@@ -95,7 +101,8 @@ impl ReducedSystem {
 
     /// The `count` lowest damped modes (positive ω_d) at inner speed Ω1
     /// (rad/s) and speed ratio κ (Ω2 = κ Ω1), ascending in frequency.
-    /// Overdamped (real) eigenvalues are not modes and are left out.
+    /// Overdamped (real) eigenvalues, and modes damped above
+    /// [`MAX_DAMPING_RATIO`], are left out.
     pub fn modes_at(&self, omega_inner: f64, ratio: f64, count: usize) -> Vec<Mode> {
         let r = self.size();
         let d = &self.damping
@@ -125,7 +132,7 @@ impl ReducedSystem {
         let values = evd.S().column_vector();
         let vectors = evd.U();
         let mut order: Vec<usize> = (0..2 * r)
-            .filter(|&k| values[k].im > 1e-9 * (1.0 + values[k].norm()))
+            .filter(|&k| values[k].im > 0.0 && -values[k].re < MAX_DAMPING_RATIO * values[k].norm())
             .collect();
         order.sort_by(|&p, &q| values[p].im.total_cmp(&values[q].im));
         order.truncate(count);

@@ -1,0 +1,56 @@
+//! Shared builders for the integration tests.
+#![allow(dead_code)]
+
+use std::path::Path;
+
+use rubsim::fe::SystemMatrices;
+use rubsim::modal::UndampedModes;
+use rubsim::model::Model;
+
+/// Steel used by the closed-form cases (Pa, kg/m³, -).
+pub const E: f64 = 2.0e11;
+pub const RHO: f64 = 7800.0;
+pub const NU: f64 = 0.3;
+
+/// Parses model-file text, panicking with the error if it is refused.
+pub fn model(text: &str) -> Model {
+    Model::from_toml(text, Path::new("test.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A uniform solid steel beam of `elements` elements, undamped, as a
+/// static (non-rotating) component, with the given extra TOML appended.
+pub fn uniform_beam(length: f64, diameter: f64, elements: usize, extra: &str) -> Model {
+    model(&format!(
+        r#"
+name = "beam"
+[materials.steel]
+youngs_modulus = {E}
+density = {RHO}
+poisson_ratio = {NU}
+[[components]]
+name = "beam"
+kind = "static"
+material = "steel"
+[[components.sections]]
+elements = {elements}
+length = {length}
+outer_diameter = {diameter}
+[damping]
+kind = "rayleigh"
+alpha = 0.0
+beta = 0.0
+{extra}
+"#
+    ))
+}
+
+/// Undamped natural frequencies (Hz), ascending.
+pub fn undamped_hz(model: &Model) -> Vec<f64> {
+    let s = SystemMatrices::assemble(model);
+    UndampedModes::new(&s.mass, &s.stiffness).frequencies_hz()
+}
+
+/// Relative difference a/b − 1.
+pub fn rel(a: f64, b: f64) -> f64 {
+    a / b - 1.0
+}
