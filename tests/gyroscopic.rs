@@ -8,9 +8,10 @@
 //!   θ = F b(2a+3b)/(6EI) + M (a+3b)/(3EI),
 //! and with K its inverse, circular whirl at ω (> 0) under spin Ω solves
 //!   (k11 − mω²)(k22 − I_d ω² ± I_p Ω ω) − k12² = 0,
-//! + for forward, − for backward whirl. The FE model uses a shaft of
-//! density 1 kg/m³ (shaft/disk mass 3e-5) and slender spans (shear
-//! softening ~4e-4), so 0.5 % is a tolerance with margin on both counts.
+//! with the plus sign for forward and the minus sign for backward whirl.
+//! The FE model uses a shaft of density 1 kg/m³ (shaft/disk mass 3e-5)
+//! and slender spans (shear softening ~4e-4), so 0.5 % is a tolerance
+//! with margin on both counts.
 
 mod common;
 

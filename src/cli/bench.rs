@@ -1,5 +1,114 @@
-pub fn run(_a: Args) -> anyhow::Result<()> {
-    Ok(())
-}
+//! `rubsim bench`: the timings quoted in BENCHMARKS.md, as medians.
+
+use std::fmt::Write as _;
+use std::time::Instant;
+
+use super::{DEFAULT_MODEL, emit};
+use crate::fe::SystemMatrices;
+use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
+use crate::model::Model;
+use crate::units::rad_per_s_from_rpm;
+
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Which benchmark.
+    #[arg(value_enum, default_value_t = Which::Modal)]
+    which: Which,
+    /// Repetitions per figure (the median is reported).
+    #[arg(long, default_value_t = 21)]
+    repeats: usize,
+}
+
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum Which {
+    /// Assembly, modal solves and the Campbell diagram of the default model.
+    Modal,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    if a.repeats == 0 {
+        anyhow::bail!("--repeats = 0: allowed: an integer ≥ 1");
+    }
+    match a.which {
+        Which::Modal => modal(a.repeats),
+    }
+}
+
+/// Median wall time of `repeats` runs of `f` (s).
+fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..repeats)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_secs_f64()
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+fn modal(repeats: usize) -> anyhow::Result<()> {
+    let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
+    let system = SystemMatrices::assemble(&model);
+    let reduced = ReducedSystem::new(&system, DEFAULT_BASIS);
+    let full = ReducedSystem::new(&system, Basis::Full);
+    let speed = rad_per_s_from_rpm(6000.0);
+    let speeds: Vec<f64> = (0..100).map(|k| 15000.0 * k as f64 / 99.0).collect();
+    let few = repeats.div_ceil(4).max(3);
+    let rows = [
+        (
+            "assembly of M, K, C, G (248 DOF)",
+            repeats,
+            median_seconds(repeats, || {
+                SystemMatrices::assemble(&model);
+            }),
+        ),
+        (
+            "reduced basis: undamped modes + projection (once per model)",
+            few,
+            median_seconds(few, || {
+                ReducedSystem::new(&system, DEFAULT_BASIS);
+            }),
+        ),
+        (
+            "one modal solve at speed, reduced basis",
+            repeats,
+            median_seconds(repeats, || {
+                reduced.modes_at(speed, 1.6, DEFAULT_BRANCHES);
+            }),
+        ),
+        (
+            "one modal solve at speed, full basis (496 states)",
+            few,
+            median_seconds(few, || {
+                full.modes_at(speed, 1.6, DEFAULT_BRANCHES);
+            }),
+        ),
+        (
+            "100-speed Campbell diagram, model to critical speeds",
+            few,
+            median_seconds(few, || {
+                let s = SystemMatrices::assemble(&model);
+                let r = ReducedSystem::new(&s, DEFAULT_BASIS);
+                Campbell::compute(&r, &speeds, 1.6, DEFAULT_BRANCHES);
+            }),
+        ),
+    ];
+    let mut text = String::new();
+    writeln!(
+        text,
+        "model {}: {} DOF, reduced basis {} modes (≤ {:.0} Hz), {} branches, {} threads",
+        model.name,
+        model.dof_count(),
+        reduced.size(),
+        reduced.highest_frequency_hz(),
+        DEFAULT_BRANCHES,
+        rayon::current_num_threads()
+    )?;
+    writeln!(text, "| operation | runs | median |")?;
+    writeln!(text, "| --- | ---: | ---: |")?;
+    for (name, runs, t) in rows {
+        writeln!(text, "| {name} | {runs} | {:.3} ms |", 1e3 * t)?;
+    }
+    emit(&text)
+}

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use super::{ModelArg, check_speed_args, emit, load_model};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
-use crate::plot::{CampbellFigure, save};
+use crate::plot::{CampbellFigure, format_of, save};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -55,6 +55,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     if a.branches == 0 {
         anyhow::bail!("--branches = 0: allowed: an integer ≥ 1");
+    }
+    if let Some(out) = &a.out {
+        format_of(out)?;
     }
     let model = load_model(a.model.model.as_deref())?;
     let system = SystemMatrices::assemble(&model);

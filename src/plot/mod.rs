@@ -21,31 +21,47 @@ pub trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>;
 }
 
-/// Writes a figure to `path`: `.png` or `.svg`.
-pub fn save(path: &Path, figure: &impl Figure) -> anyhow::Result<()> {
-    register_font();
+/// Image formats, chosen by file extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// `.png`
+    Png,
+    /// `.svg`
+    Svg,
+}
+
+/// The image format of an output path, or an error naming what is allowed.
+pub fn format_of(path: &Path) -> anyhow::Result<Format> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("png") => {
-            let root = BitMapBackend::new(path, figure.size()).into_drawing_area();
-            figure.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
-        }
-        Some("svg") => {
-            let root = SVGBackend::new(path, figure.size()).into_drawing_area();
-            figure.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
-        }
+        Some("png") => Ok(Format::Png),
+        Some("svg") => Ok(Format::Svg),
         _ => anyhow::bail!(
             "{}: output file extension: allowed: .png or .svg",
             path.display()
         ),
     }
+}
+
+/// Writes a figure to `path`: `.png` or `.svg`.
+pub fn save(path: &Path, figure: &impl Figure) -> anyhow::Result<()> {
+    register_font();
+    let written = match format_of(path)? {
+        Format::Png => {
+            let root = BitMapBackend::new(path, figure.size()).into_drawing_area();
+            figure.draw(&root)?;
+            root.present().map_err(|e| e.to_string())
+        }
+        Format::Svg => {
+            let root = SVGBackend::new(path, figure.size()).into_drawing_area();
+            figure.draw(&root)?;
+            root.present().map_err(|e| e.to_string())
+        }
+    };
+    written.map_err(|e| anyhow::anyhow!("{}: cannot write the plot: {e}", path.display()))
 }
 
 /// Turns a plotters drawing error into an anyhow error.
