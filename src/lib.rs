@@ -3,3 +3,4 @@
 //! and Behdinan (MSSP 118, 2019). SI units throughout.
 
 pub mod fe;
+pub mod features;

@@ -1,0 +1,82 @@
+//! Brick-wall band-pass filters applied in the frequency domain to one
+//! unwindowed FFT of the record: the band's bins, doubled and inverse
+//! transformed, give the band's analytic signal (its magnitude is the
+//! Hilbert envelope). One forward FFT serves every band, so the kurtogram
+//! and the envelope share it. The record is treated as periodic (the FFT's
+//! circular convolution): a transient near one end leaks to the other.
+
+use std::ops::Range;
+
+use rustfft::num_complex::Complex;
+
+use super::error::{Result, check_positive, check_signal};
+use super::fft::{complex_inverse, real_spectrum};
+use super::spectrum::{FrequencyBand, bin_range, sides};
+
+/// The FFT of a mean-removed record, ready to be cut into bands.
+#[derive(Debug, Clone)]
+pub struct FilterBank {
+    bins: Vec<Complex<f64>>,
+    len: usize,
+    sample_rate_hz: f64,
+}
+
+impl FilterBank {
+    /// Transform `signal` (at least 16 finite samples), its mean removed.
+    pub fn new(signal: &[f64], sample_rate_hz: f64) -> Result<Self> {
+        check_positive("sample_rate_hz", sample_rate_hz)?;
+        check_signal("signal", signal, 16)?;
+        let mut buffer = signal.to_vec();
+        let mut bins = real_spectrum(&mut buffer);
+        bins[0] = Complex::new(0.0, 0.0);
+        Ok(Self {
+            bins,
+            len: signal.len(),
+            sample_rate_hz,
+        })
+    }
+
+    /// Record length (samples).
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Always false: a bank is built from at least 16 samples.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.sample_rate_hz
+    }
+
+    /// Bin spacing (Hz).
+    pub fn resolution_hz(&self) -> f64 {
+        self.sample_rate_hz / self.len as f64
+    }
+
+    /// Number of one-sided bins (len/2 + 1).
+    pub fn bin_count(&self) -> usize {
+        self.bins.len()
+    }
+
+    /// Hilbert envelope |x_a(t)| (signal unit) of the record band-passed to
+    /// `band`, at the full sample rate.
+    pub fn envelope(&self, band: &FrequencyBand) -> Vec<f64> {
+        let mut analytic = vec![Complex::new(0.0, 0.0); self.len];
+        for k in bin_range(band, self.resolution_hz(), self.bins.len()) {
+            analytic[k] = self.bins[k] * sides(k, self.len);
+        }
+        complex_inverse(self.len).process(&mut analytic);
+        let scale = 1.0 / self.len as f64;
+        analytic.iter().map(|z| z.norm() * scale).collect()
+    }
+
+    /// The band of `bins` as a critically sampled complex baseband signal
+    /// (one sample per bin, unscaled), written into `out`.
+    pub(crate) fn baseband(&self, bins: Range<usize>, out: &mut Vec<Complex<f64>>) {
+        out.clear();
+        out.extend_from_slice(&self.bins[bins]);
+        complex_inverse(out.len()).process(out);
+    }
+}

@@ -1,0 +1,36 @@
+//! Feature extractors: what a diagnostician computes on a casing signal.
+//! SI units (s, Hz, the signal's own unit), stable feature names, errors
+//! instead of clamping. One job per file:
+//!
+//! - [`spectrum`], [`window`]: amplitude-correct windowed spectrum with
+//!   sub-bin peak correction; [`welch`]: PSD in unit²/Hz.
+//! - [`filter_bank`], [`envelope`], [`kurtogram`]: band-pass, Hilbert
+//!   envelope, envelope spectrum, fast kurtogram.
+//! - [`impact`]: impact frequency and its harmonics; [`bands`]: dual-spool
+//!   sideband bands and energy ratios; [`orders`]: tach-based order lines.
+//! - [`time_domain`]: RMS, kurtosis, crest factor and kin; [`framing`]:
+//!   per-window frames.
+//! - [`extract()`]: all of them into a [`FeatureSet`]; [`table`]: CSV and
+//!   sidecar JSON.
+
+pub mod bands;
+pub mod envelope;
+pub mod error;
+pub mod extract;
+pub mod feature_set;
+pub mod filter_bank;
+pub mod framing;
+pub mod impact;
+pub mod kurtogram;
+pub mod orders;
+pub mod spectrum;
+pub mod table;
+pub mod time_domain;
+pub mod welch;
+pub mod window;
+
+mod fft;
+
+pub use error::{FeatureError, Result};
+pub use extract::{Context, Settings, extract, extract_frames};
+pub use feature_set::{Feature, FeatureSet};
