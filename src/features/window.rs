@@ -12,8 +12,9 @@ pub enum Window {
     /// Hann: the general-purpose default (ENBW 1.5 bins).
     #[default]
     Hann,
-    /// Flat-top (MATLAB `flattopwin` coefficients): amplitude within
-    /// 0.02 % anywhere between bins, ENBW 3.77 bins.
+    /// Flat-top HFT95 (Heinzel, Rüdiger & Schilling 2002): a tone reads
+    /// within ±0.05 % anywhere between bins, sidelobes −95 dB, ENBW 3.81
+    /// bins. (MATLAB's `flattopwin` scallops by 0.11 %.)
     FlatTop,
 }
 
@@ -27,18 +28,12 @@ impl Window {
         }
     }
 
-    /// Cosine-sum coefficients a_k (all positive, summing to 1).
+    /// Cosine-sum coefficients a_k (all positive; only their ratios matter).
     fn cosine_terms(self) -> &'static [f64] {
         match self {
             Window::Rectangular => &[1.0],
             Window::Hann => &[0.5, 0.5],
-            Window::FlatTop => &[
-                0.215_578_95,
-                0.416_631_58,
-                0.277_263_158,
-                0.083_578_947,
-                0.006_947_368,
-            ],
+            Window::FlatTop => &[1.0, 1.938_337_9, 1.304_520_2, 0.402_827_0, 0.035_066_5],
         }
     }
 
