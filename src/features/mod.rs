@@ -11,7 +11,7 @@
 //! - [`time_domain`]: RMS, kurtosis, crest factor and kin; [`framing`]:
 //!   per-window frames.
 //! - [`extract()`]: all of them into a [`FeatureSet`]; [`table`]: CSV and
-//!   sidecar JSON.
+//!   sidecar JSON; [`synthetic`]: known-truth test signals.
 
 pub mod bands;
 pub mod envelope;
@@ -24,6 +24,7 @@ pub mod impact;
 pub mod kurtogram;
 pub mod orders;
 pub mod spectrum;
+pub mod synthetic;
 pub mod table;
 pub mod time_domain;
 pub mod welch;
