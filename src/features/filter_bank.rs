@@ -69,14 +69,36 @@ impl FilterBank {
         }
         complex_inverse(self.len).process(&mut analytic);
         let scale = 1.0 / self.len as f64;
-        analytic.iter().map(|z| z.norm() * scale).collect()
+        analytic
+            .iter()
+            .map(|z| z.norm_sqr().sqrt() * scale)
+            .collect()
     }
 
-    /// The band of `bins` as a critically sampled complex baseband signal
-    /// (one sample per bin, unscaled), written into `out`.
+    /// The band of `bins` as a complex baseband signal (unscaled), written
+    /// into `out`: one sample per bin, zero-padded to the next 2^a 3^b 5^c
+    /// length (at most a few % more samples, slightly oversampled) so the
+    /// FFT never falls back to slow prime-length algorithms.
     pub(crate) fn baseband(&self, bins: Range<usize>, out: &mut Vec<Complex<f64>>) {
+        let len = next_smooth(bins.len());
         out.clear();
         out.extend_from_slice(&self.bins[bins]);
-        complex_inverse(out.len()).process(out);
+        out.resize(len, Complex::new(0.0, 0.0));
+        complex_inverse(len).process(out);
     }
+}
+
+/// Smallest n' ≥ n whose only prime factors are 2, 3 and 5.
+fn next_smooth(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&m| {
+            let mut r = m;
+            for p in [2, 3, 5] {
+                while r % p == 0 {
+                    r /= p;
+                }
+            }
+            r == 1
+        })
+        .unwrap_or(n)
 }

@@ -101,7 +101,7 @@ impl Spectrum {
         check_signal("signal", signal, 8)?;
         let n = signal.len();
         let w = window.coefficients(n);
-        let mut buffer: Vec<f64> = signal.iter().zip(&w).map(|(x, w)| x * w).collect();
+        let mut buffer: Vec<f64> = signal.iter().zip(w.iter()).map(|(x, w)| x * w).collect();
         let bins = real_spectrum(&mut buffer);
         let coherent: f64 = w.iter().sum();
         let energy: f64 = w.iter().map(|w| w * w).sum();
@@ -115,7 +115,7 @@ impl Spectrum {
         spectrum.amplitudes = bins
             .iter()
             .enumerate()
-            .map(|(k, c)| c.norm() * spectrum.sides(k) / coherent)
+            .map(|(k, c)| c.norm_sqr().sqrt() * spectrum.sides(k) / coherent)
             .collect();
         Ok(spectrum)
     }
@@ -175,30 +175,13 @@ impl Spectrum {
         let delta = if k == 0 || k + 1 >= a.len() || a[k] <= 0.0 {
             0.0
         } else if a[k + 1] >= a[k - 1] {
-            self.bin_offset(a[k + 1] / a[k])
+            self.window.bin_offset(a[k + 1] / a[k])
         } else {
-            -self.bin_offset(a[k - 1] / a[k])
+            -self.window.bin_offset(a[k - 1] / a[k])
         };
         Peak {
             frequency_hz: (k as f64 + delta) * self.resolution_hz,
             amplitude: a[k] / self.window.response(delta),
         }
-    }
-
-    /// δ ∈ [0, ½] with |W(1−δ)|/|W(δ)| = ratio, by bisection (the ratio
-    /// rises monotonically over the main lobe; noise beyond its range pins
-    /// δ to an end).
-    fn bin_offset(&self, ratio: f64) -> f64 {
-        let w = self.window;
-        let (mut lo, mut hi) = (0.0_f64, 0.5_f64);
-        for _ in 0..32 {
-            let mid = 0.5 * (lo + hi);
-            if w.response(1.0 - mid) / w.response(mid) < ratio {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
     }
 }

@@ -55,7 +55,7 @@ impl Psd {
         let mut density = vec![0.0; output.len()];
         let mut averages = 0;
         for segment in config.segments.frames(signal)? {
-            for ((x, s), w) in input.iter_mut().zip(segment).zip(&w) {
+            for ((x, s), w) in input.iter_mut().zip(segment).zip(w.iter()) {
                 *x = s * w;
             }
             plan.process_with_scratch(&mut input, &mut output, &mut scratch)

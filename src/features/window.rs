@@ -2,10 +2,18 @@
 //! w[n] = Σ_k (−1)^k a_k cos(2π k n / N), with the window's transform near
 //! its main lobe, used to correct peak amplitude and frequency between bins.
 
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::f64::consts::PI;
+use std::rc::Rc;
+
+thread_local! {
+    /// Window samples by (window, length): computed once per thread.
+    static CACHE: RefCell<HashMap<(Window, usize), Rc<[f64]>>> = RefCell::new(HashMap::new());
+}
 
 /// A spectral window.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Window {
     /// No taper: best resolution, 36 % scalloping loss between bins.
     Rectangular,
@@ -37,8 +45,17 @@ impl Window {
         }
     }
 
-    /// The `n` window samples.
-    pub fn coefficients(self, n: usize) -> Vec<f64> {
+    /// The `n` window samples (cached per thread, window and length).
+    pub fn coefficients(self, n: usize) -> Rc<[f64]> {
+        CACHE.with(|c| {
+            c.borrow_mut()
+                .entry((self, n))
+                .or_insert_with(|| self.compute(n))
+                .clone()
+        })
+    }
+
+    fn compute(self, n: usize) -> Rc<[f64]> {
         let terms = self.cosine_terms();
         (0..n)
             .map(|i| {
@@ -53,6 +70,31 @@ impl Window {
                     .sum()
             })
             .collect()
+    }
+
+    /// Offset δ ∈ [0, ½] (bins) of a tone from the larger of two adjacent
+    /// bins, from their amplitude ratio r = |W(1−δ)|/|W(δ)| ≤ 1: closed
+    /// forms for rectangular (δ = r/(1+r)) and Hann (δ = (2r−1)/(1+r),
+    /// Grandke 1983), bisection on [`Window::response`] otherwise. Ratios
+    /// outside the window's range (noise) pin δ to an end.
+    pub fn bin_offset(self, ratio: f64) -> f64 {
+        let delta = match self {
+            Window::Rectangular => ratio / (1.0 + ratio),
+            Window::Hann => (2.0 * ratio - 1.0) / (1.0 + ratio),
+            Window::FlatTop => {
+                let (mut lo, mut hi) = (0.0_f64, 0.5_f64);
+                for _ in 0..32 {
+                    let mid = 0.5 * (lo + hi);
+                    if self.response(1.0 - mid) / self.response(mid) < ratio {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                0.5 * (lo + hi)
+            }
+        };
+        delta.clamp(0.0, 0.5)
     }
 
     /// |W(δ)| / |W(0)|: the gain for a tone `offset_bins` bins away from a
