@@ -7,9 +7,12 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 use std::rc::Rc;
 
+/// Window samples by (window, length).
+type Cache = HashMap<(Window, usize), Rc<[f64]>>;
+
 thread_local! {
-    /// Window samples by (window, length): computed once per thread.
-    static CACHE: RefCell<HashMap<(Window, usize), Rc<[f64]>>> = RefCell::new(HashMap::new());
+    /// Computed once per thread.
+    static CACHE: RefCell<Cache> = RefCell::new(HashMap::new());
 }
 
 /// A spectral window.
