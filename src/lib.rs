@@ -4,6 +4,7 @@
 
 pub mod cli;
 pub mod fe;
+pub mod features;
 pub mod modal;
 pub mod model;
 pub mod plot;
