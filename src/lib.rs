@@ -5,7 +5,9 @@
 pub mod cli;
 pub mod fe;
 pub mod features;
+pub mod input;
 pub mod modal;
 pub mod model;
 pub mod plot;
+pub mod rub;
 pub mod units;

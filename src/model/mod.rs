@@ -4,14 +4,14 @@
 //! A model is read from a TOML model file ([`file::ModelFile`]) and checked
 //! by [`validate`]; the rest of rubsim only sees [`Model`].
 
-pub mod error;
 pub mod file;
 mod refine;
 mod validate;
 
 use std::path::Path;
 
-pub use error::ModelError;
+/// Errors of model files are input errors.
+pub use crate::input::InputError as ModelError;
 pub use file::{ComponentKind, DampingSpec};
 
 use crate::fe::beam::BeamSection;
@@ -120,16 +120,13 @@ pub struct Model {
 impl Model {
     /// Reads and checks a model file.
     pub fn load(path: &Path) -> Result<Model, ModelError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-            file: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml(&text, path)
+        let spec = crate::input::load_toml(path)?;
+        validate::check(&spec, path)
     }
 
     /// Parses and checks model-file text; `path` only names it in errors.
     pub fn from_toml(text: &str, path: &Path) -> Result<Model, ModelError> {
-        let spec = validate::parse(text, path)?;
+        let spec = crate::input::parse_toml(text, path)?;
         validate::check(&spec, path)
     }
 

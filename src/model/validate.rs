@@ -1,32 +1,16 @@
 //! From model-file text to a checked [`Model`]: parse with the field path
 //! kept, then check every value against what is physically allowed.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::file::{ComponentKind, DampingSpec, MaterialSpec, ModelFile};
 use super::{BladeRow, Component, Model, ModelError, RigidMass, Spool, Support};
 use crate::fe::beam::BeamSection;
-
-/// Parses TOML into the file shape; errors carry the field path.
-pub(super) fn parse(text: &str, path: &Path) -> Result<ModelFile, ModelError> {
-    let parse_error = |field: String, message: String| ModelError::Parse {
-        file: path.to_path_buf(),
-        path: field,
-        message,
-    };
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| parse_error("(document)".into(), e.to_string()))?;
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let field = e.path().to_string();
-        parse_error(field, e.into_inner().to_string().trim().to_string())
-    })
-}
+use crate::input::Checker;
 
 /// Checks values and resolves names and node numbers.
 pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> {
-    let c = Checker {
-        file: path.to_path_buf(),
-    };
+    let c = Checker::new(path);
     for (name, m) in &spec.materials {
         c.material(&format!("materials.{name}"), m)?;
     }
@@ -208,54 +192,22 @@ fn disk_inertia(
     }
 }
 
-/// Builds the errors of one file.
-struct Checker {
-    file: PathBuf,
+/// Model-specific checks.
+trait ModelChecks {
+    /// A bore: 0 ≤ d < D.
+    fn bore(&self, at: &str, inner: f64, outer: f64) -> Result<(), ModelError>;
+    /// A material's constants.
+    fn material(&self, at: &str, m: &MaterialSpec) -> Result<(), ModelError>;
+    /// A material by name.
+    fn lookup<'a>(
+        &self,
+        spec: &'a ModelFile,
+        path: &str,
+        name: &str,
+    ) -> Result<&'a MaterialSpec, ModelError>;
 }
 
-impl Checker {
-    fn fail(&self, path: &str, value: &str, allowed: &str) -> ModelError {
-        ModelError::Invalid {
-            file: self.file.clone(),
-            path: path.to_string(),
-            value: value.to_string(),
-            allowed: allowed.to_string(),
-        }
-    }
-
-    fn finite(&self, path: &str, v: f64) -> Result<(), ModelError> {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            Err(self.fail(path, &v.to_string(), "a finite number"))
-        }
-    }
-
-    fn positive(&self, path: &str, v: f64, unit: &str) -> Result<(), ModelError> {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(self.fail(
-                path,
-                &v.to_string(),
-                &format!("a finite number > 0 ({unit})"),
-            ))
-        }
-    }
-
-    fn non_negative(&self, path: &str, v: f64, unit: &str) -> Result<(), ModelError> {
-        if v.is_finite() && v >= 0.0 {
-            Ok(())
-        } else {
-            Err(self.fail(
-                path,
-                &v.to_string(),
-                &format!("a finite number ≥ 0 ({unit})"),
-            ))
-        }
-    }
-
-    /// A bore: 0 ≤ d < D.
+impl ModelChecks for Checker {
     fn bore(&self, at: &str, inner: f64, outer: f64) -> Result<(), ModelError> {
         if inner.is_finite() && (0.0..outer).contains(&inner) {
             Ok(())
@@ -264,19 +216,6 @@ impl Checker {
                 &format!("{at}.inner_diameter"),
                 &inner.to_string(),
                 &format!("0 ≤ inner_diameter < outer_diameter = {outer} (m)"),
-            ))
-        }
-    }
-
-    /// A 1-based node number, returned 0-based.
-    fn node(&self, path: &str, n: usize, nodes: usize) -> Result<usize, ModelError> {
-        if (1..=nodes).contains(&n) {
-            Ok(n - 1)
-        } else {
-            Err(self.fail(
-                path,
-                &n.to_string(),
-                &format!("a node number from 1 to {nodes}"),
             ))
         }
     }

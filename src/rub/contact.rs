@@ -1,0 +1,145 @@
+//! Hunt–Crossley normal force with Lankarani–Nikravesh damping and Coulomb
+//! friction for one blade tip against the casing (paper eqs. 1–8).
+//!
+//! Kinematics: with d = (x_r − x_c, y_r − y_c) the displacement of rotor
+//! node (disk 1) relative to casing node, and blade angle θ, the radial
+//! relative position is ρ = d·e_r, e_r = (cos θ, sin θ), and the penetration
+//! δ = ρ − c(θ). Its rate, with θ̇ = Ω1, is δ̇ = ḋ·e_r + Ω1 d·e_θ − c'(θ) Ω1,
+//! e_θ = (−sin θ, cos θ): the last term, the dent sweeping past the blade,
+//! dominates at speed.
+//!
+//! Force on the rotor: F = −F_N (e_r + μ e_θ); the casing gets −F. The
+//! normal force pushes the blade inward and friction opposes the blade-tip
+//! motion, which is +e_θ for spin about +z.
+//!
+//! Gaps of the paper, decided here:
+//! - the onset rate δ̇* (impact velocity at the start of each contact) is
+//!   floored at `min_impact_velocity`, so a grazing contact (δ̇* → 0) keeps
+//!   a finite damping coefficient;
+//! - the rate ratio δ̇/δ̇* is capped at 1, so the dissipative part never
+//!   exceeds 3(1 − ce²)/4 of the elastic part: the force is bounded by
+//!   (1 + 3(1 − ce²)/4) kc δ^{3/2}, never a spike;
+//! - the normal force is never negative (no adhesion): below zero it is 0.
+
+use serde::{Deserialize, Serialize};
+
+use super::Clearance;
+
+/// Material and friction constants of the blade-casing contact.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactLaw {
+    /// Rubbing stiffness kc (N/m^1.5).
+    pub stiffness: f64,
+    /// Coefficient of restitution ce (dimensionless, 0 < ce ≤ 1).
+    pub restitution: f64,
+    /// Coulomb friction coefficient μ (dimensionless).
+    pub friction: f64,
+    /// Floor of the onset penetration rate δ̇* (m/s).
+    #[serde(default = "default_min_impact_velocity")]
+    pub min_impact_velocity: f64,
+}
+
+/// 0.01 m/s: two decades below the ~40 m/s onset rate of the paper's dent
+/// at 2400 rpm, so it only acts on true grazing contacts.
+fn default_min_impact_velocity() -> f64 {
+    0.01
+}
+
+/// Force of one blade on the rotor, with its derivatives for Newton.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BladeForce {
+    /// Penetration δ (m); contact where positive.
+    pub penetration: f64,
+    /// Penetration rate δ̇ (m/s).
+    pub rate: f64,
+    /// Normal force F_N (N), ≥ 0.
+    pub normal: f64,
+    /// Force on the rotor (N), x and y.
+    pub force: [f64; 2],
+    /// ∂force/∂d (N/m), row = force component.
+    pub d_force_d_disp: [[f64; 2]; 2],
+    /// ∂force/∂ḋ (N·s/m).
+    pub d_force_d_vel: [[f64; 2]; 2],
+}
+
+impl ContactLaw {
+    /// 3(1 − ce²)/4, the Lankarani–Nikravesh hysteresis factor.
+    pub fn hysteresis(&self) -> f64 {
+        0.75 * (1.0 - self.restitution * self.restitution)
+    }
+
+    /// Normal force F_N (N) and its derivatives ∂F_N/∂δ, ∂F_N/∂δ̇ for
+    /// penetration δ (m), rate δ̇ (m/s) and onset rate δ̇* (m/s).
+    pub fn normal_force(&self, penetration: f64, rate: f64, onset_rate: f64) -> (f64, f64, f64) {
+        if penetration <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let chi = self.hysteresis();
+        let onset = onset_rate.max(self.min_impact_velocity);
+        let ratio = rate / onset;
+        let (factor, d_factor_d_rate) = if ratio < 1.0 {
+            (1.0 + chi * ratio, chi / onset)
+        } else {
+            (1.0 + chi, 0.0)
+        };
+        if factor <= 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let elastic = self.stiffness * penetration.powf(1.5);
+        let d_elastic = 1.5 * self.stiffness * penetration.sqrt();
+        (
+            elastic * factor,
+            d_elastic * factor,
+            elastic * d_factor_d_rate,
+        )
+    }
+
+    /// Force of one blade at angle θ (rad) on the rotor, for relative
+    /// displacement d (m), velocity ḋ (m/s), spin Ω1 (rad/s), clearance
+    /// and onset rate δ̇* (m/s; pass the current rate for a new contact).
+    pub fn blade_force(
+        &self,
+        clearance: &Clearance,
+        angle: f64,
+        spin: f64,
+        disp: [f64; 2],
+        vel: [f64; 2],
+        onset_rate: Option<f64>,
+    ) -> BladeForce {
+        let (c, s) = (angle.cos(), angle.sin());
+        let (gap, slope) = clearance.at(angle);
+        let radial = disp[0] * c + disp[1] * s;
+        let tangential = -disp[0] * s + disp[1] * c;
+        let penetration = radial - gap;
+        let rate = vel[0] * c + vel[1] * s + spin * tangential - slope * spin;
+        let mut out = BladeForce {
+            penetration,
+            rate,
+            ..BladeForce::default()
+        };
+        let (fn_, dfn_dpen, dfn_drate) =
+            self.normal_force(penetration, rate, onset_rate.unwrap_or(rate));
+        if fn_ == 0.0 {
+            return out;
+        }
+        // A new contact takes its own rate as δ̇*: the ratio is 1, no rate term.
+        let dfn_drate = if onset_rate.is_some() { dfn_drate } else { 0.0 };
+        let dir = [-(c - self.friction * s), -(s + self.friction * c)];
+        // ∂δ/∂d = e_r; ∂δ̇/∂d = Ω1 e_θ; ∂δ̇/∂ḋ = e_r.
+        let d_fn_d_disp = [
+            dfn_dpen * c - dfn_drate * spin * s,
+            dfn_dpen * s + dfn_drate * spin * c,
+        ];
+        let d_fn_d_vel = [dfn_drate * c, dfn_drate * s];
+        out.normal = fn_;
+        for i in 0..2 {
+            out.force[i] = dir[i] * fn_;
+            for j in 0..2 {
+                out.d_force_d_disp[i][j] = dir[i] * d_fn_d_disp[j];
+                out.d_force_d_vel[i][j] = dir[i] * d_fn_d_vel[j];
+            }
+        }
+        out
+    }
+}
