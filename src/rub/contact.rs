@@ -132,14 +132,11 @@ impl ContactLaw {
             dfn_dpen * s + dfn_drate * spin * c,
         ];
         let d_fn_d_vel = [dfn_drate * c, dfn_drate * s];
+        let outer = |v: [f64; 2]| dir.map(|di| v.map(|vj| di * vj));
         out.normal = fn_;
-        for i in 0..2 {
-            out.force[i] = dir[i] * fn_;
-            for j in 0..2 {
-                out.d_force_d_disp[i][j] = dir[i] * d_fn_d_disp[j];
-                out.d_force_d_vel[i][j] = dir[i] * d_fn_d_vel[j];
-            }
-        }
+        out.force = dir.map(|di| di * fn_);
+        out.d_force_d_disp = outer(d_fn_d_disp);
+        out.d_force_d_vel = outer(d_fn_d_vel);
         out
     }
 }
