@@ -11,3 +11,4 @@ pub mod model;
 pub mod plot;
 pub mod rub;
 pub mod units;
+pub mod sim;

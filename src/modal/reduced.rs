@@ -86,6 +86,22 @@ impl ReducedSystem {
         }
     }
 
+    /// The basis Φ_r (n × r), mass-normalised undamped modes as columns.
+    pub fn basis(&self) -> &Mat<f64> {
+        &self.basis
+    }
+
+    /// ω_r² of the retained modes ((rad/s)²).
+    pub fn omega_squared(&self) -> &[f64] {
+        &self.omega_squared
+    }
+
+    /// Projected damping Φ_rᵀ (C + Ω1 G_inner + Ω2 G_outer) Φ_r at inner
+    /// speed Ω1 (rad/s) and ratio κ (1/s, mass-normalised).
+    pub fn damping_at(&self, omega_inner: f64, ratio: f64) -> Mat<f64> {
+        &self.damping + omega_inner * &self.gyro_inner + (ratio * omega_inner) * &self.gyro_outer
+    }
+
     /// Number of retained modes r.
     pub fn size(&self) -> usize {
         self.omega_squared.len()
@@ -105,9 +121,7 @@ impl ReducedSystem {
     /// [`MAX_DAMPING_RATIO`], are left out.
     pub fn modes_at(&self, omega_inner: f64, ratio: f64, count: usize) -> Vec<Mode> {
         let r = self.size();
-        let d = &self.damping
-            + omega_inner * &self.gyro_inner
-            + (ratio * omega_inner) * &self.gyro_outer;
+        let d = self.damping_at(omega_inner, ratio);
         let a = Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
             (true, true) => 0.0,
             (true, false) => {

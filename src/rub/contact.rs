@@ -21,13 +21,10 @@
 //!   (1 + 3(1 − ce²)/4) kc δ^{3/2}, never a spike;
 //! - the normal force is never negative (no adhesion): below zero it is 0.
 
-use serde::{Deserialize, Serialize};
-
 use super::Clearance;
 
 /// Material and friction constants of the blade-casing contact.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
     /// Rubbing stiffness kc (N/m^1.5).
     pub stiffness: f64,
@@ -36,14 +33,7 @@ pub struct ContactLaw {
     /// Coulomb friction coefficient μ (dimensionless).
     pub friction: f64,
     /// Floor of the onset penetration rate δ̇* (m/s).
-    #[serde(default = "default_min_impact_velocity")]
     pub min_impact_velocity: f64,
-}
-
-/// 0.01 m/s: two decades below the ~40 m/s onset rate of the paper's dent
-/// at 2400 rpm, so it only acts on true grazing contacts.
-fn default_min_impact_velocity() -> f64 {
-    0.01
 }
 
 /// Force of one blade on the rotor, with its derivatives for Newton.

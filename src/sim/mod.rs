@@ -1,0 +1,59 @@
+//! The forced, nonlinear response of a model under unbalance and rub:
+//! scenario files, the implicit modal Newmark integrator, steady-state
+//! start and contact events.
+
+pub mod events;
+pub mod integrator;
+pub mod scenario;
+pub mod steady;
+
+pub use events::ContactEvent;
+pub use integrator::{Integrator, RawOutput, StepPlan};
+pub use scenario::Scenario;
+
+/// Why a run produced no data.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The state stopped being finite or physically bounded.
+    #[error("scenario {scenario}: numerical blow-up at t = {time_s:.6} s ({detail}); nothing was written")]
+    BlowUp {
+        /// Scenario name.
+        scenario: String,
+        /// Simulated time (s).
+        time_s: f64,
+        /// What went out of bounds.
+        detail: String,
+    },
+    /// The implicit contact solve failed.
+    #[error("scenario {scenario}: the contact Newton iteration did not converge at t = {time_s:.6} s; try a smaller time step")]
+    NoConvergence {
+        /// Scenario name.
+        scenario: String,
+        /// Simulated time (s).
+        time_s: f64,
+    },
+}
+
+use crate::fe::SystemMatrices;
+use crate::modal::{Basis, ReducedSystem};
+
+/// Basis cutoff unless the scenario sets one: 1.2 × the output Nyquist
+/// frequency, so every mode that shapes the written band is retained.
+pub fn basis_cutoff_hz(s: &Scenario) -> f64 {
+    s.integration.basis_cutoff_hz.unwrap_or(0.6 * s.integration.output_rate_hz)
+}
+
+/// Runs a scenario at the internal rate; `pad` (s) is kept before and
+/// after the recording for the resampling filter.
+pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
+    let system = SystemMatrices::assemble(&s.model);
+    let reduced = ReducedSystem::new(&system, Basis::Cutoff(basis_cutoff_hz(s)));
+    run_reduced(s, &reduced, pad, track_energy)
+}
+
+/// Runs a scenario in a given reduced basis (e.g. the full one, to check
+/// the default truncation).
+pub fn run_reduced(s: &Scenario, reduced: &ReducedSystem, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
+    let plan = StepPlan::for_scenario(s, pad);
+    Integrator::new(s, reduced, plan).run(-pad, track_energy)
+}

@@ -1,0 +1,409 @@
+//! A simulation scenario file (TOML): operating point, unbalance, rub,
+//! integration and outputs, all fixed values. SI units except where a field
+//! name says otherwise (`_rpm`, `_deg`, `_hz`).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::input::{Checker, InputError, load_toml};
+use crate::model::{DOF_PER_NODE, Model};
+use crate::rub::{Clearance, ContactLaw, Dent, DentProfile};
+
+/// The file as written.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name, used in messages and outputs.
+    pub name: String,
+    /// Model file, relative to the scenario file; absent: the built-in DRBC model.
+    #[serde(default)]
+    pub model: Option<PathBuf>,
+    /// Speeds.
+    pub operating: OperatingSpec,
+    /// Unbalance masses.
+    #[serde(default)]
+    pub unbalance: Vec<UnbalanceSpec>,
+    /// Blade-casing rub; absent: healthy.
+    #[serde(default)]
+    pub rub: Option<RubSpec>,
+    /// Time integration and output.
+    #[serde(default)]
+    pub integration: IntegrationSpec,
+    /// Signals to write; absent: casing node 44 acceleration and disk-1
+    /// node 4 displacement, x and y.
+    #[serde(default)]
+    pub outputs: Vec<ProbeSpec>,
+}
+
+/// Constant operating point.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingSpec {
+    /// Inner-spool speed Ω1 (rpm).
+    pub speed_rpm: f64,
+    /// Speed ratio κ = Ω2/Ω1.
+    pub ratio: f64,
+}
+
+/// An unbalance on a disk: F = m_d e Ω² (cos(Ωt + φ), sin(Ωt + φ)).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnbalanceSpec {
+    /// Disk name in the model; its spool gives Ω.
+    pub disk: String,
+    /// Eccentricity e (m).
+    pub eccentricity: f64,
+    /// Phase φ at t = 0 (degrees).
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// The rub: which blades, which casing node, clearance and contact law.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RubSpec {
+    /// Blade row in the model (its node is the rotor contact node).
+    pub blade_row: String,
+    /// Casing node facing the blades (1-based).
+    pub casing_node: usize,
+    /// Nominal blade-tip clearance D (m).
+    pub clearance: f64,
+    /// Rubbing stiffness kc (N/m^1.5).
+    pub stiffness: f64,
+    /// Coefficient of restitution ce (0 < ce ≤ 1).
+    pub restitution: f64,
+    /// Coulomb friction coefficient μ (≥ 0).
+    pub friction: f64,
+    /// Floor of the onset penetration rate (m/s); see `rub::contact`.
+    #[serde(default = "default_min_impact_velocity")]
+    pub min_impact_velocity: f64,
+    /// Casing dents (multi-point rub: several).
+    pub dents: Vec<DentSpec>,
+}
+
+/// 0.01 m/s: three decades below the ~40 m/s onset rate of the paper's
+/// dent at 2400 rpm, so it only acts on true grazing contacts.
+fn default_min_impact_velocity() -> f64 {
+    0.01
+}
+
+/// One dent.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DentSpec {
+    /// Centre angle θ0 (degrees).
+    pub centre_deg: f64,
+    /// Half-width β (degrees).
+    pub half_width_deg: f64,
+    /// Depth A (m).
+    pub depth: f64,
+    /// `cosine` (eq. 9) or `flat` (eq. 10).
+    #[serde(default = "default_profile")]
+    pub profile: DentProfile,
+}
+
+fn default_profile() -> DentProfile {
+    DentProfile::Cosine
+}
+
+/// Time step, settling, duration and output rate.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegrationSpec {
+    /// Internal steps per blade passage through the narrowest dent (2β/Ω1).
+    #[serde(default = "default_steps_per_dent")]
+    pub steps_per_dent: usize,
+    /// Fixed internal step (s), overriding the automatic one.
+    #[serde(default)]
+    pub time_step: Option<f64>,
+    /// Integrated and discarded before the recording starts (s).
+    #[serde(default = "default_settle")]
+    pub settle: f64,
+    /// Recorded duration (s).
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// Output sample rate (Hz).
+    #[serde(default = "default_output_rate")]
+    pub output_rate_hz: f64,
+    /// Modal basis: undamped modes up to this frequency (Hz); absent:
+    /// 1.2 × the output Nyquist frequency.
+    #[serde(default)]
+    pub basis_cutoff_hz: Option<f64>,
+}
+
+fn default_steps_per_dent() -> usize {
+    64
+}
+fn default_settle() -> f64 {
+    1.0
+}
+fn default_duration() -> f64 {
+    4.0
+}
+fn default_output_rate() -> f64 {
+    25600.0
+}
+
+impl Default for IntegrationSpec {
+    fn default() -> Self {
+        IntegrationSpec {
+            steps_per_dent: default_steps_per_dent(),
+            time_step: None,
+            settle: default_settle(),
+            duration: default_duration(),
+            output_rate_hz: default_output_rate(),
+            basis_cutoff_hz: None,
+        }
+    }
+}
+
+/// Which quantity a probe reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Quantity {
+    /// m (or rad).
+    Displacement,
+    /// m/s (or rad/s).
+    Velocity,
+    /// m/s² (or rad/s²).
+    Acceleration,
+}
+
+/// One DOF of a node, as named in the files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// Translation x.
+    X,
+    /// Translation y.
+    Y,
+    /// Rotation about x.
+    ThetaA,
+    /// Rotation about y.
+    ThetaB,
+}
+
+/// A signal to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Node (1-based).
+    pub node: usize,
+    /// DOF.
+    pub direction: Direction,
+    /// Quantity.
+    pub quantity: Quantity,
+}
+
+impl ProbeSpec {
+    /// Global DOF index (0-based).
+    pub fn dof(&self) -> usize {
+        DOF_PER_NODE * (self.node - 1) + self.direction as usize
+    }
+
+    /// Channel name, e.g. `node44_x_acceleration`.
+    pub fn name(&self) -> String {
+        let dir = serde_json::to_value(self.direction).ok().and_then(|v| v.as_str().map(str::to_string));
+        let q = serde_json::to_value(self.quantity).ok().and_then(|v| v.as_str().map(str::to_string));
+        format!("node{}_{}_{}", self.node, dir.unwrap_or_default(), q.unwrap_or_default())
+    }
+
+    /// SI unit of the probe.
+    pub fn unit(&self) -> &'static str {
+        let rotation = matches!(self.direction, Direction::ThetaA | Direction::ThetaB);
+        match (self.quantity, rotation) {
+            (Quantity::Displacement, false) => "m",
+            (Quantity::Velocity, false) => "m/s",
+            (Quantity::Acceleration, false) => "m/s^2",
+            (Quantity::Displacement, true) => "rad",
+            (Quantity::Velocity, true) => "rad/s",
+            (Quantity::Acceleration, true) => "rad/s^2",
+        }
+    }
+}
+
+/// A rub ready for the integrator.
+#[derive(Debug, Clone)]
+pub struct Rub {
+    /// Rotor contact node (0-based): the blade row's node.
+    pub rotor_node: usize,
+    /// Casing contact node (0-based).
+    pub casing_node: usize,
+    /// Number of blades N.
+    pub blades: usize,
+    /// Clearance function.
+    pub clearance: Clearance,
+    /// Contact law.
+    pub law: ContactLaw,
+}
+
+/// An unbalance ready for the integrator.
+#[derive(Debug, Clone, Copy)]
+pub struct Unbalance {
+    /// Node (0-based).
+    pub node: usize,
+    /// m_d e (kg·m).
+    pub moment: f64,
+    /// Speed factor: 1 for the inner spool, κ for the outer.
+    pub speed_factor: f64,
+    /// Phase (rad).
+    pub phase: f64,
+}
+
+/// A checked scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Name.
+    pub name: String,
+    /// The model.
+    pub model: Model,
+    /// Inner-spool speed Ω1 (rad/s).
+    pub spin: f64,
+    /// Speed ratio κ.
+    pub ratio: f64,
+    /// Unbalances.
+    pub unbalance: Vec<Unbalance>,
+    /// The rub, if any.
+    pub rub: Option<Rub>,
+    /// Integration settings.
+    pub integration: IntegrationSpec,
+    /// Probes.
+    pub outputs: Vec<ProbeSpec>,
+    /// The file as read, for the record.
+    pub file: ScenarioFile,
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file; its model path is relative to it.
+    pub fn load(path: &Path) -> Result<Scenario, InputError> {
+        let file: ScenarioFile = load_toml(path)?;
+        let model = match &file.model {
+            Some(m) => Model::load(&path.parent().unwrap_or(Path::new(".")).join(m))?,
+            None => Model::from_toml(crate::cli::DEFAULT_MODEL, Path::new("scenarios/models/drbc.toml (built in)"))?,
+        };
+        Self::check(file, model, path)
+    }
+
+    /// Checks a parsed scenario against its model; `path` names it in errors.
+    pub fn check(file: ScenarioFile, model: Model, path: &Path) -> Result<Scenario, InputError> {
+        let c = Checker::new(path);
+        let op = file.operating;
+        c.positive("operating.speed_rpm", op.speed_rpm, "rpm")?;
+        c.positive("operating.ratio", op.ratio, "κ = Ω2/Ω1")?;
+        let disk_names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
+        let mut unbalance = Vec::new();
+        for (i, u) in file.unbalance.iter().enumerate() {
+            let at = format!("unbalance[{i}]");
+            let disk = model.disks.iter().find(|d| d.name == u.disk).ok_or_else(|| {
+                c.fail(&format!("{at}.disk"), &format!("\"{}\"", u.disk), &format!("one of the disks [{}]", disk_names.join(", ")))
+            })?;
+            c.non_negative(&format!("{at}.eccentricity"), u.eccentricity, "m")?;
+            c.finite(&format!("{at}.phase_deg"), u.phase_deg)?;
+            let speed_factor = match model.component_of(disk.node).spool {
+                Some(crate::model::Spool::Inner) => 1.0,
+                Some(crate::model::Spool::Outer) => op.ratio,
+                None => return Err(c.fail(&format!("{at}.disk"), &u.disk, "a disk on a rotor")),
+            };
+            unbalance.push(Unbalance {
+                node: disk.node,
+                moment: disk.mass * u.eccentricity,
+                speed_factor,
+                phase: u.phase_deg.to_radians(),
+            });
+        }
+        let rub = file.rub.as_ref().map(|r| check_rub(&c, r, &model)).transpose()?;
+        let g = &file.integration;
+        if g.steps_per_dent < 8 {
+            return Err(c.fail("integration.steps_per_dent", &g.steps_per_dent.to_string(), "an integer ≥ 8"));
+        }
+        if let Some(dt) = g.time_step {
+            c.positive("integration.time_step", dt, "s")?;
+        }
+        c.non_negative("integration.settle", g.settle, "s")?;
+        c.positive("integration.duration", g.duration, "s")?;
+        c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
+        if let Some(f) = g.basis_cutoff_hz {
+            c.positive("integration.basis_cutoff_hz", f, "Hz")?;
+        }
+        let outputs = if file.outputs.is_empty() { default_probes(rub.as_ref()) } else { file.outputs.clone() };
+        for (i, p) in outputs.iter().enumerate() {
+            c.node(&format!("outputs[{i}].node"), p.node, model.node_count())?;
+        }
+        Ok(Scenario {
+            name: file.name.clone(),
+            spin: crate::units::rad_per_s_from_rpm(op.speed_rpm),
+            ratio: op.ratio,
+            unbalance,
+            rub,
+            integration: g.clone(),
+            outputs,
+            model,
+            file,
+        })
+    }
+}
+
+fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError> {
+    let row = model.blade_rows.iter().find(|b| b.name == r.blade_row).ok_or_else(|| {
+        let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
+        c.fail("rub.blade_row", &format!("\"{}\"", r.blade_row), &format!("one of the blade rows [{}]", names.join(", ")))
+    })?;
+    let casing_node = c.node("rub.casing_node", r.casing_node, model.node_count())?;
+    if model.component_of(casing_node).spool.is_some() {
+        return Err(c.fail("rub.casing_node", &r.casing_node.to_string(), "a node of a static (non-rotating) component"));
+    }
+    c.positive("rub.clearance", r.clearance, "m")?;
+    c.positive("rub.stiffness", r.stiffness, "N/m^1.5")?;
+    c.within("rub.restitution", r.restitution, f64::MIN_POSITIVE, 1.0, "0 < ce ≤ 1")?;
+    c.non_negative("rub.friction", r.friction, "dimensionless")?;
+    c.positive("rub.min_impact_velocity", r.min_impact_velocity, "m/s")?;
+    if r.dents.is_empty() {
+        return Err(c.fail("rub.dents", "[]", "at least one dent"));
+    }
+    let mut dents = Vec::new();
+    for (i, d) in r.dents.iter().enumerate() {
+        let at = format!("rub.dents[{i}]");
+        c.finite(&format!("{at}.centre_deg"), d.centre_deg)?;
+        c.within(&format!("{at}.half_width_deg"), d.half_width_deg, f64::MIN_POSITIVE, 180.0, "0 < β ≤ 180 (degrees)")?;
+        c.non_negative(&format!("{at}.depth"), d.depth, "m")?;
+        dents.push(Dent {
+            centre: d.centre_deg.to_radians(),
+            half_width: d.half_width_deg.to_radians(),
+            depth: d.depth,
+            profile: d.profile,
+        });
+    }
+    Ok(Rub {
+        rotor_node: row.node,
+        casing_node,
+        blades: row.count,
+        clearance: Clearance {
+            nominal: r.clearance,
+            dents,
+        },
+        law: ContactLaw {
+            stiffness: r.stiffness,
+            restitution: r.restitution,
+            friction: r.friction,
+            min_impact_velocity: r.min_impact_velocity,
+        },
+    })
+}
+
+/// Casing acceleration and rotor displacement at the rub (or the paper's
+/// nodes 44 and 4 for a healthy run).
+fn default_probes(rub: Option<&Rub>) -> Vec<ProbeSpec> {
+    let (casing, rotor) = rub.map_or((44, 4), |r| (r.casing_node + 1, r.rotor_node + 1));
+    let probe = |node, direction, quantity| ProbeSpec {
+        node,
+        direction,
+        quantity,
+    };
+    vec![
+        probe(casing, Direction::X, Quantity::Acceleration),
+        probe(casing, Direction::Y, Quantity::Acceleration),
+        probe(rotor, Direction::X, Quantity::Displacement),
+        probe(rotor, Direction::Y, Quantity::Displacement),
+    ]
+}
