@@ -1,0 +1,176 @@
+//! Anti-aliasing low-pass decimator: a linear-phase FIR (Kaiser-windowed
+//! sinc) followed by keeping every `factor`-th sample. General and
+//! deterministic, so the simulator can reuse it for its own resampling.
+//!
+//! Design (Kaiser 1974, as in Oppenheim & Schafer §7.6): cutoff halfway
+//! between the passband and stopband edges; the window's β and length from
+//! the attenuation A (dB) and the transition width. The passband ripple and
+//! the stopband gain are both about δ = 10^(−A/20) (±0.00027 dB and −90 dB
+//! for A = 90). Taps are normalised to unit DC gain.
+//!
+//! Timing: the filter is applied centred (zero-phase) — its group delay of
+//! (taps − 1)/2 input samples is compensated — so output sample k is the
+//! filtered input at time k / fs_out = k · factor / fs_in exactly. Input
+//! beyond the record is taken as zero: the first and last
+//! [`Decimator::edge_outputs`] output samples see that truncation.
+
+use std::f64::consts::PI;
+
+use super::error::{Result, require};
+
+/// Low-pass FIR plus integer down-sampling. Build with [`lowpass_decimator`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decimator {
+    factor: usize,
+    input_rate_hz: f64,
+    /// Odd number of symmetric taps; `[1.0]` for a pass-through.
+    taps: Vec<f64>,
+}
+
+/// A decimator from `input_rate_hz` by `factor` (≥ 1) whose low-pass is flat
+/// to `passband_hz` and attenuates by ≥ `attenuation_db` (20…150 dB) from
+/// `stopband_hz` up (0 < passband < stopband ≤ fs_in/2, all Hz). With
+/// factor 1 and a stopband at or beyond fs_in/2 there is nothing to remove:
+/// the decimator is an exact pass-through (no filtering).
+pub fn lowpass_decimator(
+    input_rate_hz: f64,
+    factor: usize,
+    passband_hz: f64,
+    stopband_hz: f64,
+    attenuation_db: f64,
+) -> Result<Decimator> {
+    let nyquist = 0.5 * input_rate_hz;
+    require(
+        input_rate_hz.is_finite() && input_rate_hz > 0.0,
+        "fir.input_rate_hz",
+        input_rate_hz,
+        "finite and > 0 (Hz)",
+    )?;
+    require(factor >= 1, "fir.factor", factor as f64, "≥ 1")?;
+    require(
+        passband_hz > 0.0 && passband_hz < nyquist,
+        "fir.passband_hz",
+        passband_hz,
+        "> 0 and < fs_in/2 (Hz)",
+    )?;
+    let pass_through = factor == 1 && stopband_hz >= nyquist;
+    require(
+        stopband_hz > passband_hz && (stopband_hz <= nyquist || pass_through),
+        "fir.stopband_hz",
+        stopband_hz,
+        "> passband_hz and ≤ fs_in/2 (Hz); beyond fs_in/2 only with factor 1 (pass-through)",
+    )?;
+    require(
+        (20.0..=150.0).contains(&attenuation_db),
+        "fir.attenuation_db",
+        attenuation_db,
+        "20 to 150 (dB)",
+    )?;
+    let taps = if pass_through {
+        vec![1.0]
+    } else {
+        kaiser_lowpass(
+            passband_hz / input_rate_hz,
+            stopband_hz / input_rate_hz,
+            attenuation_db,
+        )
+    };
+    Ok(Decimator {
+        factor,
+        input_rate_hz,
+        taps,
+    })
+}
+
+/// Kaiser-windowed sinc low-pass, edges in cycles per sample.
+fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64> {
+    let a = attenuation_db;
+    let beta = if a > 50.0 {
+        0.1102 * (a - 8.7)
+    } else {
+        0.5842 * (a - 21.0).max(0.0).powf(0.4) + 0.07886 * (a - 21.0).max(0.0)
+    };
+    let transition = 2.0 * PI * (stopband - passband);
+    let order = ((a - 7.95) / (2.285 * transition)).ceil() as usize;
+    let half = order.div_ceil(2);
+    let cutoff = 0.5 * (passband + stopband);
+    let i0_beta = bessel_i0(beta);
+    let mut taps: Vec<f64> = (0..=2 * half)
+        .map(|n| {
+            let m = n as f64 - half as f64;
+            let r = m / half as f64;
+            let window = bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
+            let x = 2.0 * PI * cutoff * m;
+            let sinc = if m == 0.0 {
+                2.0 * cutoff
+            } else {
+                x.sin() / (PI * m)
+            };
+            sinc * window
+        })
+        .collect();
+    let sum: f64 = taps.iter().sum();
+    taps.iter_mut().for_each(|t| *t /= sum);
+    taps
+}
+
+/// Modified Bessel function of the first kind, order 0, by its power series
+/// Σ ((x/2)^k / k!)², summed until a term no longer changes the sum.
+fn bessel_i0(x: f64) -> f64 {
+    let (mut sum, mut term, mut k) = (1.0, 1.0, 1.0);
+    loop {
+        term *= (0.5 * x / k) * (0.5 * x / k);
+        if term <= sum * f64::EPSILON {
+            return sum;
+        }
+        sum += term;
+        k += 1.0;
+    }
+}
+
+impl Decimator {
+    /// Low-pass filters `input` (centred: delay compensated) and keeps every
+    /// `factor`-th sample, starting with sample 0: ⌈len/factor⌉ outputs,
+    /// output k at time k / fs_out.
+    pub fn process(&self, input: &[f64]) -> Vec<f64> {
+        let half = self.taps.len() / 2;
+        (0..input.len().div_ceil(self.factor))
+            .map(|k| {
+                let centre = k * self.factor;
+                // y[c] = Σ_j h[j] x[c + half − j], over the j that stay in the record.
+                let first = (centre + half + 1).saturating_sub(input.len());
+                let last = (centre + half).min(self.taps.len() - 1);
+                (first..=last)
+                    .map(|j| self.taps[j] * input[centre + half - j])
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// The decimation factor fs_in / fs_out.
+    pub fn factor(&self) -> usize {
+        self.factor
+    }
+
+    /// The output rate fs_in / factor (Hz).
+    pub fn output_rate_hz(&self) -> f64 {
+        self.input_rate_hz / self.factor as f64
+    }
+
+    /// The filter taps (symmetric, odd count, unit sum).
+    pub fn taps(&self) -> &[f64] {
+        &self.taps
+    }
+
+    /// Group delay of the FIR as a causal filter, (taps − 1)/2 / fs_in (s):
+    /// the delay [`Decimator::process`] compensates. Zero for a pass-through.
+    pub fn group_delay_s(&self) -> f64 {
+        (self.taps.len() / 2) as f64 / self.input_rate_hz
+    }
+
+    /// Output samples at each end of a record that see the zero padding
+    /// beyond it (the filter's half-length, in output samples, rounded up).
+    pub fn edge_outputs(&self) -> usize {
+        (self.taps.len() / 2).div_ceil(self.factor)
+    }
+}
