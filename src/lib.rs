@@ -10,5 +10,6 @@ pub mod modal;
 pub mod model;
 pub mod plot;
 pub mod rub;
-pub mod units;
+pub mod sensor;
 pub mod sim;
+pub mod units;
