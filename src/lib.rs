@@ -2,6 +2,7 @@
 //! dual-rotor-blade-casing (DRBC) finite-element model of Wang, Liu, Jiang
 //! and Behdinan (MSSP 118, 2019). SI units throughout.
 
+pub mod atomic;
 pub mod cli;
 pub mod fe;
 pub mod features;

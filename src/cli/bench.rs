@@ -7,6 +7,10 @@ use super::{DEFAULT_MODEL, emit};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
 use crate::model::Model;
+use crate::sim::{Integrator, Scenario, StepPlan, basis_cutoff_hz, simulate};
+
+/// The paper's κ = 1.6 rub case, built in so the benchmark runs anywhere.
+const FIG10: &str = include_str!("../../scenarios/paper_fig10_rub_k1.6.toml");
 use crate::units::rad_per_s_from_rpm;
 
 #[derive(Debug, clap::Args)]
@@ -23,6 +27,9 @@ pub struct Args {
 enum Which {
     /// Assembly, modal solves and the Campbell diagram of the default model.
     Modal,
+    /// Rub transient of the paper's κ = 1.6 case (Fig. 10): steps per
+    /// second and wall time of a 2 s recording at 25.6 kHz.
+    Transient,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -31,6 +38,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     match a.which {
         Which::Modal => modal(a.repeats),
+        Which::Transient => transient(a.repeats),
     }
 }
 
@@ -110,5 +118,59 @@ fn modal(repeats: usize) -> anyhow::Result<()> {
     for (name, runs, t) in rows {
         writeln!(text, "| {name} | {runs} | {:.3} ms |", 1e3 * t)?;
     }
+    emit(&text)
+}
+
+fn transient(repeats: usize) -> anyhow::Result<()> {
+    let path = std::path::Path::new("scenarios/paper_fig10_rub_k1.6.toml");
+    let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
+    let mut scenario = Scenario::check(crate::input::parse_toml(FIG10, path)?, model, path)?;
+    scenario.integration.duration = 2.0;
+    let system = SystemMatrices::assemble(&scenario.model);
+    let mut text = String::new();
+    let few = repeats.div_ceil(4).max(3);
+    writeln!(
+        text,
+        "scenario {}: 2 s recorded after {} s settling, output {} Hz",
+        scenario.name, scenario.integration.settle, scenario.integration.output_rate_hz
+    )?;
+    writeln!(
+        text,
+        "| basis | modes | Δt | steps | median run | steps/s |"
+    )?;
+    writeln!(text, "| --- | ---: | ---: | ---: | ---: | ---: |")?;
+    for (label, basis, runs) in [
+        (
+            "default (≤ 1.2 × output Nyquist)",
+            Basis::Cutoff(basis_cutoff_hz(&scenario)),
+            repeats.min(7),
+        ),
+        ("full order", Basis::Full, 1),
+    ] {
+        let reduced = ReducedSystem::new(&system, basis);
+        let plan = StepPlan::for_scenario(&scenario, 0.0);
+        let integrator = Integrator::new(&scenario, &reduced, plan);
+        let t = median_seconds(runs, || {
+            integrator
+                .run(0.0, false)
+                .expect("the benchmark scenario runs");
+        });
+        writeln!(
+            text,
+            "| {label} | {} | {:.3} µs | {} | {:.3} s | {:.0} |",
+            reduced.size(),
+            1e6 * plan.time_step,
+            plan.steps,
+            t,
+            plan.steps as f64 / t
+        )?;
+    }
+    let wall = median_seconds(few, || {
+        simulate(&scenario).expect("the benchmark scenario runs");
+    });
+    writeln!(
+        text,
+        "wall time of `simulate` (model to resampled 2 s recording, one thread): {wall:.3} s (median of {few})"
+    )?;
     emit(&text)
 }

@@ -3,6 +3,7 @@
 mod bench;
 mod campbell;
 mod modes;
+mod simulate;
 
 use std::path::{Path, PathBuf};
 
@@ -27,6 +28,8 @@ enum Command {
     Modes(modes::Args),
     /// Campbell diagram over a speed range, with critical speeds.
     Campbell(campbell::Args),
+    /// Simulate one scenario: plots and a JSON summary of spectral peaks.
+    Simulate(simulate::Args),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
 }
@@ -37,6 +40,7 @@ impl Cli {
         match self.command {
             Command::Modes(a) => modes::run(a),
             Command::Campbell(a) => campbell::run(a),
+            Command::Simulate(a) => simulate::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -23,6 +23,7 @@ pub mod framing;
 pub mod impact;
 pub mod kurtogram;
 pub mod orders;
+pub mod peaks;
 pub mod spectrum;
 pub mod synthetic;
 pub mod table;

@@ -4,8 +4,10 @@
 //! registered once, so plots render the same on every machine.
 
 mod campbell;
+mod response;
 
 pub use campbell::CampbellFigure;
+pub use response::{LineFigure, Series, SpectrumFigure};
 
 use std::path::Path;
 use std::sync::Once;

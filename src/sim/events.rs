@@ -69,7 +69,11 @@ impl ContactTracker {
             match (&mut b.open, pen > 0.0) {
                 (None, true) => {
                     b.onset_rate = Some(b.staged.rate);
-                    let start = if b.previous_penetration.is_finite() { crossing(b.previous_penetration) } else { t };
+                    let start = if b.previous_penetration.is_finite() {
+                        crossing(b.previous_penetration)
+                    } else {
+                        t
+                    };
                     b.open = Some(ContactEvent {
                         blade: index + 1,
                         start_s: start,
@@ -109,9 +113,12 @@ impl ContactTracker {
     /// Closes open contacts and returns the events that overlap the
     /// recording [0, duration] (s), in order of start.
     pub fn finish(mut self, duration: f64) -> Vec<ContactEvent> {
-        self.events.extend(self.blades.iter().filter_map(|b| b.open));
-        self.events.retain(|e| e.end_s >= 0.0 && e.start_s <= duration);
-        self.events.sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then(a.blade.cmp(&b.blade)));
+        self.events
+            .extend(self.blades.iter().filter_map(|b| b.open));
+        self.events
+            .retain(|e| e.end_s >= 0.0 && e.start_s <= duration);
+        self.events
+            .sort_by(|a, b| a.start_s.total_cmp(&b.start_s).then(a.blade.cmp(&b.blade)));
         self.events
     }
 }

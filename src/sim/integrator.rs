@@ -16,10 +16,10 @@ use std::f64::consts::TAU;
 
 use nalgebra::DMatrix;
 
+use super::SimError;
 use super::events::ContactTracker;
 use super::scenario::{Quantity, Rub, Scenario};
 use super::steady::steady_state;
-use super::SimError;
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
 use crate::rub::BladeForce;
@@ -78,7 +78,11 @@ impl StepPlan {
             .as_ref()
             .and_then(|r| r.clearance.narrowest_half_width())
             .map(|beta| 2.0 * beta / s.spin / g.steps_per_dent as f64);
-        let max_step = g.time_step.or(dent_step).unwrap_or(f64::INFINITY).min(output_period / 2.0);
+        let max_step = g
+            .time_step
+            .or(dent_step)
+            .unwrap_or(f64::INFINITY)
+            .min(output_period / 2.0);
         let oversampling = (output_period / max_step).ceil().max(1.0) as usize;
         let time_step = output_period / oversampling as f64;
         let pre = (g.settle + pad) / time_step;
@@ -116,12 +120,29 @@ pub struct RawOutput {
 fn matvec(a: &[f64], x: &[f64], y: &mut [f64]) {
     let r = x.len();
     for (yi, row) in y.iter_mut().zip(a.chunks_exact(r)) {
-        *yi = row.iter().zip(x).map(|(aij, xj)| aij * xj).sum();
+        *yi = dot(row, x);
     }
 }
 
+/// Dot product with eight independent partial sums: the hot loop of every
+/// step, written so the compiler can keep it in vector registers (a single
+/// running sum is one long dependency chain). Deterministic: the summation
+/// order depends only on the length.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let mut acc = [0.0; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 /// The contact operators in modal coordinates.
@@ -150,7 +171,11 @@ pub struct Integrator<'a> {
 
 impl<'a> Integrator<'a> {
     /// Precomputes S⁻¹ and the projections for the scenario's speed.
-    pub fn new(scenario: &'a Scenario, reduced: &'a ReducedSystem, plan: StepPlan) -> Integrator<'a> {
+    pub fn new(
+        scenario: &'a Scenario,
+        reduced: &'a ReducedSystem,
+        plan: StepPlan,
+    ) -> Integrator<'a> {
         let r = reduced.size();
         let phi = reduced.basis();
         let row = |dof: usize| -> Vec<f64> { (0..r).map(|j| phi[(dof, j)]).collect() };
@@ -158,17 +183,29 @@ impl<'a> Integrator<'a> {
         let newmark = Newmark::new(plan.time_step);
         let omega_sq = reduced.omega_squared().to_vec();
         let s = DMatrix::from_fn(r, r, |i, j| {
-            newmark.a1 * d[(i, j)] + if i == j { newmark.a0 + omega_sq[i] } else { 0.0 }
+            newmark.a1 * d[(i, j)]
+                + if i == j {
+                    newmark.a0 + omega_sq[i]
+                } else {
+                    0.0
+                }
         });
-        let s_inv = s.try_inverse().expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
+        let s_inv = s
+            .try_inverse()
+            .expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
         let s_inv_rows: Vec<f64> = (0..r * r).map(|k| s_inv[(k / r, k % r)]).collect();
         let contact = scenario.rub.as_ref().map(|rub| {
             let rel = [0, 1].map(|dir| {
-                let (a, b) = (row(DOF_PER_NODE * rub.rotor_node + dir), row(DOF_PER_NODE * rub.casing_node + dir));
+                let (a, b) = (
+                    row(DOF_PER_NODE * rub.rotor_node + dir),
+                    row(DOF_PER_NODE * rub.casing_node + dir),
+                );
                 a.iter().zip(&b).map(|(x, y)| x - y).collect::<Vec<f64>>()
             });
             let response = [0, 1].map(|dir| {
-                (0..r).map(|i| (0..r).map(|j| s_inv[(i, j)] * rel[dir][j]).sum()).collect::<Vec<f64>>()
+                (0..r)
+                    .map(|i| (0..r).map(|j| s_inv[(i, j)] * rel[dir][j]).sum())
+                    .collect::<Vec<f64>>()
             });
             let compliance = [0, 1].map(|i| [0, 1].map(|j| dot(&rel[i], &response[j])));
             ContactOperator {
@@ -229,10 +266,13 @@ impl<'a> Integrator<'a> {
         let rub = self.scenario.rub.as_ref();
         let mut tracker = rub.map(|rb| ContactTracker::new(rb.blades));
         let rel_of = |x: &[f64]| -> [f64; 2] {
-            self.contact.as_ref().map_or([0.0; 2], |c| [dot(&c.rel[0], x), dot(&c.rel[1], x)])
+            self.contact
+                .as_ref()
+                .map_or([0.0; 2], |c| [dot(&c.rel[0], x), dot(&c.rel[1], x)])
         };
         let (mut d_n, mut dv_n, mut da_n) = (rel_of(&q), rel_of(&v), rel_of(&a));
-        let (mut f, mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r], vec![0.0; r]);
+        let (mut f, mut hist, mut rhs, mut q_new) =
+            (vec![0.0; r], vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         for step in 0..self.plan.steps {
             let t = self.plan.start + (step + 1) as f64 * dt;
             self.unbalance_force(t, &mut f);
@@ -251,13 +291,18 @@ impl<'a> Integrator<'a> {
                 let (d, fr, iters) = self.solve_contact(op, rb, tr, t, d_lin, d_n, dv_n)?;
                 out.max_newton_iterations = out.max_newton_iterations.max(iters);
                 force = fr;
-                for i in 0..r {
-                    q_new[i] += op.response[0][i] * force[0] + op.response[1][i] * force[1];
+                for ((qi, rx), ry) in q_new.iter_mut().zip(&op.response[0]).zip(&op.response[1]) {
+                    *qi += rx * force[0] + ry * force[1];
                 }
                 let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
                 let da = [0, 1].map(|k| nm.a0 * (d[k] - d_n[k]) - nm.a2 * dv_n[k] - da_n[k]);
-                if !(d[0].hypot(d[1]) < BLOW_UP_DISPLACEMENT) {
-                    return Err(self.blow_up(t, format!("rotor–casing displacement {:.3e} m", d[0].hypot(d[1]))));
+                let blown = d[0].hypot(d[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
+                    != Some(std::cmp::Ordering::Less);
+                if blown {
+                    return Err(self.blow_up(
+                        t,
+                        format!("rotor–casing displacement {:.3e} m", d[0].hypot(d[1])),
+                    ));
                 }
                 tr.advance(t, dt);
                 (d_n, dv_n, da_n) = (d, dv, da);
@@ -269,7 +314,11 @@ impl<'a> Integrator<'a> {
                 q[i] = q_new[i];
             }
             if step >= first_step {
-                for (series, (row, p)) in out.probes.iter_mut().zip(self.probe_rows.iter().zip(&self.scenario.outputs)) {
+                for (series, (row, p)) in out
+                    .probes
+                    .iter_mut()
+                    .zip(self.probe_rows.iter().zip(&self.scenario.outputs))
+                {
                     let state = match p.quantity {
                         Quantity::Displacement => &q,
                         Quantity::Velocity => &v,
@@ -285,7 +334,11 @@ impl<'a> Integrator<'a> {
                 out.rub_force[1].push(force[1]);
                 if let Some(e) = out.energy.as_mut() {
                     let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
-                    let strain: f64 = q.iter().zip(&self.omega_sq).map(|(x, w2)| 0.5 * w2 * x * x).sum();
+                    let strain: f64 = q
+                        .iter()
+                        .zip(&self.omega_sq)
+                        .map(|(x, w2)| 0.5 * w2 * x * x)
+                        .sum();
                     e.push(kinetic + strain + tracker.as_ref().map_or(0.0, |tr| tr.potential(rub)));
                 }
             }
@@ -325,21 +378,32 @@ impl<'a> Integrator<'a> {
             let mut total = BladeForce::default();
             for blade in 0..rub.blades {
                 let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
-                let bf = rub.law.blade_force(&rub.clearance, angle, spin, d, dv, tracker.onset_rate(blade));
+                let bf = rub.law.blade_force(
+                    &rub.clearance,
+                    angle,
+                    spin,
+                    d,
+                    dv,
+                    tracker.onset_rate(blade),
+                );
                 tracker.stage(blade, bf);
                 for i in 0..2 {
                     total.force[i] += bf.force[i];
                     for j in 0..2 {
-                        total.d_force_d_disp[i][j] += bf.d_force_d_disp[i][j] + nm.a1 * bf.d_force_d_vel[i][j];
+                        total.d_force_d_disp[i][j] +=
+                            bf.d_force_d_disp[i][j] + nm.a1 * bf.d_force_d_vel[i][j];
                     }
                 }
             }
-            let g = [0, 1].map(|i| d[i] - d_lin[i] - h[i][0] * total.force[0] - h[i][1] * total.force[1]);
+            let g = [0, 1]
+                .map(|i| d[i] - d_lin[i] - h[i][0] * total.force[0] - h[i][1] * total.force[1]);
             if total.force == [0.0; 2] {
                 return Ok((d, total.force, iter));
             }
             // J = I − H ∂F/∂d (total derivative through ḋ(d)).
-            let hj = |i: usize, j: usize| h[i][0] * total.d_force_d_disp[0][j] + h[i][1] * total.d_force_d_disp[1][j];
+            let hj = |i: usize, j: usize| {
+                h[i][0] * total.d_force_d_disp[0][j] + h[i][1] * total.d_force_d_disp[1][j]
+            };
             let jac = [[1.0 - hj(0, 0), -hj(0, 1)], [-hj(1, 0), 1.0 - hj(1, 1)]];
             let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
             let step = [
@@ -355,7 +419,14 @@ impl<'a> Integrator<'a> {
                 let mut force = [0.0; 2];
                 for blade in 0..rub.blades {
                     let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
-                    let bf = rub.law.blade_force(&rub.clearance, angle, spin, d, dv, tracker.onset_rate(blade));
+                    let bf = rub.law.blade_force(
+                        &rub.clearance,
+                        angle,
+                        spin,
+                        d,
+                        dv,
+                        tracker.onset_rate(blade),
+                    );
                     tracker.stage(blade, bf);
                     force[0] += bf.force[0];
                     force[1] += bf.force[1];

@@ -4,18 +4,22 @@
 
 pub mod events;
 pub mod integrator;
+pub mod output;
 pub mod scenario;
 pub mod steady;
 
 pub use events::ContactEvent;
 pub use integrator::{Integrator, RawOutput, StepPlan};
+pub use output::{Channel, Response, simulate, simulate_in};
 pub use scenario::Scenario;
 
 /// Why a run produced no data.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
     /// The state stopped being finite or physically bounded.
-    #[error("scenario {scenario}: numerical blow-up at t = {time_s:.6} s ({detail}); nothing was written")]
+    #[error(
+        "scenario {scenario}: numerical blow-up at t = {time_s:.6} s ({detail}); nothing was written"
+    )]
     BlowUp {
         /// Scenario name.
         scenario: String,
@@ -24,8 +28,13 @@ pub enum SimError {
         /// What went out of bounds.
         detail: String,
     },
+    /// The resampling filter could not be built for the output rate.
+    #[error("resampling to the output rate: {0}")]
+    Resampling(String),
     /// The implicit contact solve failed.
-    #[error("scenario {scenario}: the contact Newton iteration did not converge at t = {time_s:.6} s; try a smaller time step")]
+    #[error(
+        "scenario {scenario}: the contact Newton iteration did not converge at t = {time_s:.6} s; try a smaller time step"
+    )]
     NoConvergence {
         /// Scenario name.
         scenario: String,
@@ -40,7 +49,9 @@ use crate::modal::{Basis, ReducedSystem};
 /// Basis cutoff unless the scenario sets one: 1.2 × the output Nyquist
 /// frequency, so every mode that shapes the written band is retained.
 pub fn basis_cutoff_hz(s: &Scenario) -> f64 {
-    s.integration.basis_cutoff_hz.unwrap_or(0.6 * s.integration.output_rate_hz)
+    s.integration
+        .basis_cutoff_hz
+        .unwrap_or(0.6 * s.integration.output_rate_hz)
 }
 
 /// Runs a scenario at the internal rate; `pad` (s) is kept before and
@@ -53,7 +64,12 @@ pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, 
 
 /// Runs a scenario in a given reduced basis (e.g. the full one, to check
 /// the default truncation).
-pub fn run_reduced(s: &Scenario, reduced: &ReducedSystem, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
+pub fn run_reduced(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    pad: f64,
+    track_energy: bool,
+) -> Result<RawOutput, SimError> {
     let plan = StepPlan::for_scenario(s, pad);
     Integrator::new(s, reduced, plan).run(-pad, track_energy)
 }

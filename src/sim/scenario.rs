@@ -204,9 +204,18 @@ impl ProbeSpec {
 
     /// Channel name, e.g. `node44_x_acceleration`.
     pub fn name(&self) -> String {
-        let dir = serde_json::to_value(self.direction).ok().and_then(|v| v.as_str().map(str::to_string));
-        let q = serde_json::to_value(self.quantity).ok().and_then(|v| v.as_str().map(str::to_string));
-        format!("node{}_{}_{}", self.node, dir.unwrap_or_default(), q.unwrap_or_default())
+        let dir = serde_json::to_value(self.direction)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string));
+        let q = serde_json::to_value(self.quantity)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string));
+        format!(
+            "node{}_{}_{}",
+            self.node,
+            dir.unwrap_or_default(),
+            q.unwrap_or_default()
+        )
     }
 
     /// SI unit of the probe.
@@ -280,7 +289,10 @@ impl Scenario {
         let file: ScenarioFile = load_toml(path)?;
         let model = match &file.model {
             Some(m) => Model::load(&path.parent().unwrap_or(Path::new(".")).join(m))?,
-            None => Model::from_toml(crate::cli::DEFAULT_MODEL, Path::new("scenarios/models/drbc.toml (built in)"))?,
+            None => Model::from_toml(
+                crate::cli::DEFAULT_MODEL,
+                Path::new("scenarios/models/drbc.toml (built in)"),
+            )?,
         };
         Self::check(file, model, path)
     }
@@ -295,9 +307,17 @@ impl Scenario {
         let mut unbalance = Vec::new();
         for (i, u) in file.unbalance.iter().enumerate() {
             let at = format!("unbalance[{i}]");
-            let disk = model.disks.iter().find(|d| d.name == u.disk).ok_or_else(|| {
-                c.fail(&format!("{at}.disk"), &format!("\"{}\"", u.disk), &format!("one of the disks [{}]", disk_names.join(", ")))
-            })?;
+            let disk = model
+                .disks
+                .iter()
+                .find(|d| d.name == u.disk)
+                .ok_or_else(|| {
+                    c.fail(
+                        &format!("{at}.disk"),
+                        &format!("\"{}\"", u.disk),
+                        &format!("one of the disks [{}]", disk_names.join(", ")),
+                    )
+                })?;
             c.non_negative(&format!("{at}.eccentricity"), u.eccentricity, "m")?;
             c.finite(&format!("{at}.phase_deg"), u.phase_deg)?;
             let speed_factor = match model.component_of(disk.node).spool {
@@ -312,10 +332,18 @@ impl Scenario {
                 phase: u.phase_deg.to_radians(),
             });
         }
-        let rub = file.rub.as_ref().map(|r| check_rub(&c, r, &model)).transpose()?;
+        let rub = file
+            .rub
+            .as_ref()
+            .map(|r| check_rub(&c, r, &model))
+            .transpose()?;
         let g = &file.integration;
         if g.steps_per_dent < 8 {
-            return Err(c.fail("integration.steps_per_dent", &g.steps_per_dent.to_string(), "an integer ≥ 8"));
+            return Err(c.fail(
+                "integration.steps_per_dent",
+                &g.steps_per_dent.to_string(),
+                "an integer ≥ 8",
+            ));
         }
         if let Some(dt) = g.time_step {
             c.positive("integration.time_step", dt, "s")?;
@@ -326,7 +354,11 @@ impl Scenario {
         if let Some(f) = g.basis_cutoff_hz {
             c.positive("integration.basis_cutoff_hz", f, "Hz")?;
         }
-        let outputs = if file.outputs.is_empty() { default_probes(rub.as_ref()) } else { file.outputs.clone() };
+        let outputs = if file.outputs.is_empty() {
+            default_probes(rub.as_ref())
+        } else {
+            file.outputs.clone()
+        };
         for (i, p) in outputs.iter().enumerate() {
             c.node(&format!("outputs[{i}].node"), p.node, model.node_count())?;
         }
@@ -345,17 +377,35 @@ impl Scenario {
 }
 
 fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError> {
-    let row = model.blade_rows.iter().find(|b| b.name == r.blade_row).ok_or_else(|| {
-        let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
-        c.fail("rub.blade_row", &format!("\"{}\"", r.blade_row), &format!("one of the blade rows [{}]", names.join(", ")))
-    })?;
+    let row = model
+        .blade_rows
+        .iter()
+        .find(|b| b.name == r.blade_row)
+        .ok_or_else(|| {
+            let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
+            c.fail(
+                "rub.blade_row",
+                &format!("\"{}\"", r.blade_row),
+                &format!("one of the blade rows [{}]", names.join(", ")),
+            )
+        })?;
     let casing_node = c.node("rub.casing_node", r.casing_node, model.node_count())?;
     if model.component_of(casing_node).spool.is_some() {
-        return Err(c.fail("rub.casing_node", &r.casing_node.to_string(), "a node of a static (non-rotating) component"));
+        return Err(c.fail(
+            "rub.casing_node",
+            &r.casing_node.to_string(),
+            "a node of a static (non-rotating) component",
+        ));
     }
     c.positive("rub.clearance", r.clearance, "m")?;
     c.positive("rub.stiffness", r.stiffness, "N/m^1.5")?;
-    c.within("rub.restitution", r.restitution, f64::MIN_POSITIVE, 1.0, "0 < ce ≤ 1")?;
+    c.within(
+        "rub.restitution",
+        r.restitution,
+        f64::MIN_POSITIVE,
+        1.0,
+        "0 < ce ≤ 1",
+    )?;
     c.non_negative("rub.friction", r.friction, "dimensionless")?;
     c.positive("rub.min_impact_velocity", r.min_impact_velocity, "m/s")?;
     if r.dents.is_empty() {
@@ -365,7 +415,13 @@ fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError>
     for (i, d) in r.dents.iter().enumerate() {
         let at = format!("rub.dents[{i}]");
         c.finite(&format!("{at}.centre_deg"), d.centre_deg)?;
-        c.within(&format!("{at}.half_width_deg"), d.half_width_deg, f64::MIN_POSITIVE, 180.0, "0 < β ≤ 180 (degrees)")?;
+        c.within(
+            &format!("{at}.half_width_deg"),
+            d.half_width_deg,
+            f64::MIN_POSITIVE,
+            180.0,
+            "0 < β ≤ 180 (degrees)",
+        )?;
         c.non_negative(&format!("{at}.depth"), d.depth, "m")?;
         dents.push(Dent {
             centre: d.centre_deg.to_radians(),

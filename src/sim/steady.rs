@@ -9,7 +9,11 @@ use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
 
 /// Modal displacement, velocity and acceleration at time t (s).
-pub fn steady_state(s: &Scenario, reduced: &ReducedSystem, t: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+pub fn steady_state(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    t: f64,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let r = reduced.size();
     let phi = reduced.basis();
     let d = reduced.damping_at(s.spin, s.ratio);
