@@ -7,7 +7,7 @@ use super::{DEFAULT_MODEL, emit};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
 use crate::model::Model;
-use crate::sim::{Integrator, Scenario, StepPlan, basis_cutoff_hz, simulate};
+use crate::sim::{Integrator, Scenario, StepPlan, default_basis, simulate};
 
 /// The paper's κ = 1.6 rub case, built in so the benchmark runs anywhere.
 const FIG10: &str = include_str!("../../scenarios/paper_fig10_rub_k1.6.toml");
@@ -139,15 +139,14 @@ fn transient(repeats: usize) -> anyhow::Result<()> {
         "| basis | modes | Δt | steps | median run | steps/s |"
     )?;
     writeln!(text, "| --- | ---: | ---: | ---: | ---: | ---: |")?;
-    for (label, basis, runs) in [
+    for (label, reduced, runs) in [
         (
-            "default (≤ 1.2 × output Nyquist)",
-            Basis::Cutoff(basis_cutoff_hz(&scenario)),
+            "default (modes ≤ 1.2 × output Nyquist + attachment modes)",
+            default_basis(&scenario),
             repeats.min(7),
         ),
-        ("full order", Basis::Full, 1),
+        ("full order", ReducedSystem::new(&system, Basis::Full), 1),
     ] {
-        let reduced = ReducedSystem::new(&system, basis);
         let plan = StepPlan::for_scenario(&scenario, 0.0);
         let integrator = Integrator::new(&scenario, &reduced, plan);
         let t = median_seconds(runs, || {

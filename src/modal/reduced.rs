@@ -64,6 +64,21 @@ pub struct ReducedSystem {
 impl ReducedSystem {
     /// Projects the system matrices on the chosen basis.
     pub fn new(system: &SystemMatrices, basis: Basis) -> ReducedSystem {
+        Self::with_attachments(system, basis, &[])
+    }
+
+    /// The basis of `basis`, augmented by the residual static response to
+    /// unit loads at `load_dofs` (attachment modes: K⁻¹ e_j with the
+    /// retained modes projected out), then re-diagonalised. A truncated
+    /// basis then still has the exact static compliance at the loaded DOF,
+    /// which a stiff contact needs: without it the local contact stiffness
+    /// of the casing and rotor is overestimated by the missing high modes.
+    /// A free structure (singular K) gets no attachment modes.
+    pub fn with_attachments(
+        system: &SystemMatrices,
+        basis: Basis,
+        load_dofs: &[usize],
+    ) -> ReducedSystem {
         let modes = UndampedModes::new(&system.mass, &system.stiffness);
         let n = modes.omega.len();
         let r = match basis {
@@ -75,13 +90,36 @@ impl ReducedSystem {
             }
         };
         let phi = modes.shapes.subcols(0, r).to_owned();
+        match attachment_modes(system, &phi, load_dofs) {
+            Some(psi) if r < n => {
+                let v = Mat::from_fn(n, r + psi.ncols(), |i, j| {
+                    if j < r { phi[(i, j)] } else { psi[(i, j - r)] }
+                });
+                let reduced = UndampedModes::new(
+                    &(v.transpose() * &system.mass * &v),
+                    &(v.transpose() * &system.stiffness * &v),
+                );
+                Self::from_basis(system, &v * &reduced.shapes, reduced.omega_squared)
+            }
+            _ => Self::from_basis(system, phi, modes.omega_squared[..r].to_vec()),
+        }
+    }
+
+    fn from_basis(
+        system: &SystemMatrices,
+        phi: Mat<f64>,
+        omega_squared: Vec<f64>,
+    ) -> ReducedSystem {
         let project = |a: &Mat<f64>| phi.transpose() * a * &phi;
         ReducedSystem {
             damping: project(&system.damping),
             gyro_inner: project(&system.gyro_inner),
             gyro_outer: project(&system.gyro_outer),
-            omega_squared: modes.omega_squared[..r].to_vec(),
-            scale: modes.omega[..r].iter().map(|w| w.max(1.0)).collect(),
+            scale: omega_squared
+                .iter()
+                .map(|w2| w2.max(0.0).sqrt().max(1.0))
+                .collect(),
+            omega_squared,
             basis: phi,
         }
     }
@@ -206,4 +244,27 @@ pub fn mac(a: &[c64], b: &[c64]) -> f64 {
     let na: f64 = a.iter().map(|x| x.norm_sqr()).sum();
     let nb: f64 = b.iter().map(|x| x.norm_sqr()).sum();
     dot.norm_sqr() / (na * nb)
+}
+
+/// Residual attachment modes ψ_j − Φ Φᵀ M ψ_j, ψ_j = K⁻¹ e_j, for the
+/// loaded DOF; `None` when K is singular or no DOF is loaded.
+fn attachment_modes(
+    system: &SystemMatrices,
+    phi: &Mat<f64>,
+    load_dofs: &[usize],
+) -> Option<Mat<f64>> {
+    if load_dofs.is_empty() {
+        return None;
+    }
+    let n = system.dof_count();
+    let k = nalgebra::DMatrix::from_fn(n, n, |i, j| system.stiffness[(i, j)]);
+    let chol = k.cholesky()?;
+    let mut e = nalgebra::DMatrix::zeros(n, load_dofs.len());
+    for (c, &dof) in load_dofs.iter().enumerate() {
+        e[(dof, c)] = 1.0;
+    }
+    let psi = chol.solve(&e);
+    let psi = Mat::from_fn(n, load_dofs.len(), |i, j| psi[(i, j)]);
+    let mphi = &system.mass * phi;
+    Some(&psi - phi * (mphi.transpose() * &psi))
 }

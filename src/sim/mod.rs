@@ -45,6 +45,7 @@ pub enum SimError {
 
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, ReducedSystem};
+use crate::model::DOF_PER_NODE;
 
 /// Basis cutoff unless the scenario sets one: 1.2 × the output Nyquist
 /// frequency, so every mode that shapes the written band is retained.
@@ -57,9 +58,25 @@ pub fn basis_cutoff_hz(s: &Scenario) -> f64 {
 /// Runs a scenario at the internal rate; `pad` (s) is kept before and
 /// after the recording for the resampling filter.
 pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
+    run_reduced(s, &default_basis(s), pad, track_energy)
+}
+
+/// The default simulation basis: undamped modes up to [`basis_cutoff_hz`],
+/// plus attachment modes at the rub and unbalance DOF (x and y), so the
+/// static compliance where forces act is exact.
+pub fn default_basis(s: &Scenario) -> ReducedSystem {
     let system = SystemMatrices::assemble(&s.model);
-    let reduced = ReducedSystem::new(&system, Basis::Cutoff(basis_cutoff_hz(s)));
-    run_reduced(s, &reduced, pad, track_energy)
+    let nodes = s
+        .rub
+        .iter()
+        .flat_map(|r| [r.rotor_node, r.casing_node])
+        .chain(s.unbalance.iter().map(|u| u.node));
+    let mut dofs: Vec<usize> = nodes
+        .flat_map(|n| [DOF_PER_NODE * n, DOF_PER_NODE * n + 1])
+        .collect();
+    dofs.sort_unstable();
+    dofs.dedup();
+    ReducedSystem::with_attachments(&system, Basis::Cutoff(basis_cutoff_hz(s)), &dofs)
 }
 
 /// Runs a scenario in a given reduced basis (e.g. the full one, to check

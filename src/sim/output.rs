@@ -8,8 +8,7 @@
 use serde::Serialize;
 
 use super::{ContactEvent, RawOutput, Scenario, SimError, StepPlan, basis_cutoff_hz};
-use crate::fe::SystemMatrices;
-use crate::modal::{Basis, ReducedSystem};
+use crate::modal::ReducedSystem;
 use crate::sensor::fir::{Decimator, lowpass_decimator};
 
 /// Passband edge of the resampling filter, as a fraction of f_out.
@@ -53,9 +52,7 @@ pub struct Response {
 
 /// Simulates a scenario and resamples it to the output rate.
 pub fn simulate(s: &Scenario) -> Result<Response, SimError> {
-    let system = SystemMatrices::assemble(&s.model);
-    let reduced = ReducedSystem::new(&system, Basis::Cutoff(basis_cutoff_hz(s)));
-    simulate_in(s, &reduced)
+    simulate_in(s, &super::default_basis(s))
 }
 
 /// Simulates in a given basis (e.g. the full one, to check the default).

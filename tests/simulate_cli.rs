@@ -1,0 +1,140 @@
+//! `rubsim simulate`: outputs on success; a clear error and no output on
+//! bad input or blow-up.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rubsim-sim-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn simulate(scenario: &Path, out: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rubsim"))
+        .args([
+            "simulate",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap()
+}
+
+/// The κ = 1.6 rub scenario with `edit` applied to its text, in `dir`.
+fn variant(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string("scenarios/paper_fig10_rub_k1.6.toml").unwrap();
+    let path = dir.join("scenario.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+#[test]
+fn simulate_writes_plots_and_a_peak_table() {
+    let dir = tmp("ok");
+    let scenario = variant(&dir, |t| t.replace("duration = 4.0", "duration = 1.0"));
+    let out = dir.join("out");
+    let run = simulate(&scenario, &out);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for f in ["summary.json", "spectrum.png", "waveform.png", "orbit.png"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let y = summary["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["channel"] == "node44_y_acceleration")
+        .unwrap();
+    assert!(
+        y["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| (l["frequency_hz"].as_f64().unwrap() - 240.0).abs() < 1.0)
+    );
+    assert_eq!(summary["contact_events"].as_u64().unwrap(), 6 * 40);
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .contains("partial")
+        })
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn bad_scenarios_are_refused_and_write_nothing() {
+    for (name, edit, expect) in [
+        (
+            "kc",
+            ("stiffness = 4.0e7", "stiffness = -4.0e7"),
+            "rub.stiffness",
+        ),
+        (
+            "ce",
+            ("restitution = 0.9", "restitution = 1.5"),
+            "0 < ce ≤ 1",
+        ),
+        ("ratio", ("ratio = 1.6", "ratio = 0.0"), "operating.ratio"),
+        (
+            "disk",
+            ("disk = \"disk4\"", "disk = \"disk9\""),
+            "one of the disks",
+        ),
+        (
+            "key",
+            (
+                "friction = 0.3",
+                "friction = 0.3\nfriction_coefficient = 0.3",
+            ),
+            "unknown field `friction_coefficient`",
+        ),
+        (
+            "casing",
+            ("casing_node = 44", "casing_node = 4"),
+            "a node of a static",
+        ),
+        (
+            "dent",
+            ("half_width_deg = 5.0", "half_width_deg = 0.0"),
+            "0 < β ≤ 180",
+        ),
+        (
+            "blowup",
+            ("stiffness = 4.0e7", "stiffness = 1.0e18"),
+            "t = ",
+        ),
+    ] {
+        let dir = tmp(name);
+        let scenario = variant(&dir, |t| {
+            let t = t.replace(edit.0, edit.1);
+            if name == "blowup" {
+                t.replace(
+                    "output_rate_hz = 25600.0",
+                    "output_rate_hz = 5000.0\ntime_step = 1.0e-4",
+                )
+            } else {
+                t
+            }
+        });
+        let out = dir.join("out");
+        let run = simulate(&scenario, &out);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{name}: {stderr}");
+        assert!(stderr.contains(expect), "{name}: {stderr}");
+        assert!(!stderr.contains("panicked"), "{name}: {stderr}");
+        assert!(!out.join("summary.json").exists(), "{name}: wrote output");
+    }
+}
