@@ -82,7 +82,12 @@ pub fn lowpass_decimator(
     })
 }
 
-/// Kaiser-windowed sinc low-pass, edges in cycles per sample.
+/// Kaiser-windowed sinc low-pass, edges in cycles per sample. Kaiser's
+/// length formula is an estimate (it can miss by a fraction of a dB): the
+/// design is checked on a grid of 64 points per 1/len over the stopband and
+/// lengthened by 2 taps until the gain there is ≤ 0.97 δ (the margin covers
+/// lobe peaks between grid points: 16 points per 1/len missed the first
+/// sidelobe's peak by 4 %, 64 points by ≈ 0.3 %).
 fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64> {
     let a = attenuation_db;
     let beta = if a > 50.0 {
@@ -90,21 +95,33 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
     } else {
         0.5842 * (a - 21.0).max(0.0).powf(0.4) + 0.07886 * (a - 21.0).max(0.0)
     };
-    let transition = 2.0 * PI * (stopband - passband);
-    let order = ((a - 7.95) / (2.285 * transition)).ceil() as usize;
-    let half = order.div_ceil(2);
+    let delta = 10f64.powf(-a / 20.0);
     let cutoff = 0.5 * (passband + stopband);
+    let estimate = ((a - 7.95) / (2.285 * 2.0 * PI * (stopband - passband))).ceil() as usize;
+    let mut half = estimate.div_ceil(2).max(1);
+    loop {
+        let taps = kaiser_sinc(half, cutoff, beta);
+        // Bounded: Kaiser's estimate is within a few taps for 20…150 dB.
+        if max_gain(&taps, stopband, 0.5) <= 0.97 * delta || half > 2 * estimate {
+            return taps;
+        }
+        half += 1;
+    }
+}
+
+/// 2·half + 1 taps of the sinc with `cutoff` (cycles/sample) under a Kaiser
+/// window of shape `beta`, normalised to unit DC gain.
+fn kaiser_sinc(half: usize, cutoff: f64, beta: f64) -> Vec<f64> {
     let i0_beta = bessel_i0(beta);
     let mut taps: Vec<f64> = (0..=2 * half)
         .map(|n| {
             let m = n as f64 - half as f64;
             let r = m / half as f64;
             let window = bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
-            let x = 2.0 * PI * cutoff * m;
             let sinc = if m == 0.0 {
                 2.0 * cutoff
             } else {
-                x.sin() / (PI * m)
+                (2.0 * PI * cutoff * m).sin() / (PI * m)
             };
             sinc * window
         })
@@ -112,6 +129,24 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
     let sum: f64 = taps.iter().sum();
     taps.iter_mut().for_each(|t| *t /= sum);
     taps
+}
+
+/// Largest |H(f)| of symmetric `taps` over [from, to] (cycles/sample), on a
+/// grid of 64 points per 1/len.
+fn max_gain(taps: &[f64], from: f64, to: f64) -> f64 {
+    let half = (taps.len() / 2) as f64;
+    let points = ((to - from) * 64.0 * taps.len() as f64).ceil() as usize;
+    (0..=points)
+        .map(|i| {
+            let w = 2.0 * PI * (from + (to - from) * i as f64 / points.max(1) as f64);
+            let h: f64 = taps
+                .iter()
+                .enumerate()
+                .map(|(n, t)| t * (w * (n as f64 - half)).cos())
+                .sum();
+            h.abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Modified Bessel function of the first kind, order 0, by its power series

@@ -161,6 +161,27 @@ impl AntiAliasSpec {
 }
 
 impl SensorSpec {
+    /// An ideal channel at `output_rate_hz` (Hz) with nominal sensitivity
+    /// `sensitivity_v_per_m_s2` (V/(m/s²)): exact sensitivity, no resonance,
+    /// high-pass or noise, the default anti-alias filter, a ±5 V 24-bit ADC.
+    /// A starting point to switch stages on.
+    pub fn ideal(output_rate_hz: f64, sensitivity_v_per_m_s2: f64) -> Self {
+        Self {
+            sensitivity_v_per_m_s2,
+            sensitivity_tolerance: 0.0,
+            resonance: None,
+            high_pass: None,
+            noise: None,
+            anti_alias: AntiAliasSpec::default(),
+            adc: AdcSpec {
+                full_scale_v: 5.0,
+                bits: 24,
+            },
+            output_rate_hz,
+            allow_nonstandard_rate: false,
+        }
+    }
+
     /// Checks every field against the chain's input rate `input_rate_hz`
     /// and returns the decimation factor fs_in / fs_out.
     pub fn validate(&self, input_rate_hz: f64) -> Result<usize> {
