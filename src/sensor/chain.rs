@@ -35,7 +35,9 @@ pub struct Acquired {
     /// decimator (same taps, same delay compensation) and nothing else —
     /// no sensitivity error, resonance, noise, high-pass or ADC.
     pub truth: Vec<f64>,
-    /// Output rate fs_out, Hz; sample k is at time k / fs_out.
+    /// Output rate fs_out, Hz; sample k is at time k / fs_out. The first and
+    /// last [`super::Decimator::edge_outputs`] samples of `samples` and
+    /// `truth` see the record's ends (the filter pads with zeros).
     pub sample_rate_hz: f64,
     /// What was drawn for this channel.
     pub realisation: SensorRealisation,

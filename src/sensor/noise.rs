@@ -1,5 +1,6 @@
 //! Input-referred noise and interference, added as voltage at the sensor
-//! output at the input rate fs_in, before the high-pass and the anti-alias
+//! output at the input rate fs_in — after the mounted resonance (the noise
+//! is electronic, not mechanical), before the high-pass and the anti-alias
 //! filter: white (one-sided density N0 over 0…fs_in/2), optional pink with
 //! S(f) = N0 · corner / f, optional mains lines. Acceleration-equivalent
 //! levels are turned into volts with the nominal sensitivity, so a
@@ -15,7 +16,7 @@ use rustfft::num_complex::Complex;
 
 use super::STANDARD_GRAVITY_M_S2;
 use super::error::{Result, SensorError};
-use super::spec::NoiseSpec;
+use super::spec::{NoiseLevel, NoiseSpec};
 
 /// The white density N0^½ the spec asks for, m/s²/√Hz (one-sided).
 /// `truth_rms_m_s2` is the RMS of the anti-aliased clean signal (used by
@@ -25,18 +26,13 @@ pub fn white_density_m_s2(
     truth_rms_m_s2: f64,
     output_rate_hz: f64,
 ) -> Result<f64> {
-    match (spec.density_ug_per_rthz, spec.snr_db) {
-        (Some(d), None) => Ok(d * 1e-6 * STANDARD_GRAVITY_M_S2),
-        (None, Some(snr_db)) if truth_rms_m_s2 > 0.0 => {
+    match spec.level()? {
+        NoiseLevel::DensityUgPerRtHz(d) => Ok(d * 1e-6 * STANDARD_GRAVITY_M_S2),
+        NoiseLevel::SnrDb(snr_db) if truth_rms_m_s2 > 0.0 => {
             let noise_power = truth_rms_m_s2 * truth_rms_m_s2 / 10f64.powf(snr_db / 10.0);
             Ok((noise_power / (0.5 * output_rate_hz)).sqrt())
         }
-        (None, Some(snr_db)) => Err(SensorError::SnrOfSilentSignal { snr_db }),
-        (Some(density_ug_per_rthz), Some(snr_db)) => Err(SensorError::NoiseLevelAmbiguous {
-            density_ug_per_rthz,
-            snr_db,
-        }),
-        (None, None) => Err(SensorError::NoiseLevelMissing),
+        NoiseLevel::SnrDb(snr_db) => Err(SensorError::SnrOfSilentSignal { snr_db }),
     }
 }
 

@@ -279,24 +279,41 @@ impl SensorSpec {
     }
 }
 
+/// How the white-noise level is set: the one of the two fields given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NoiseLevel {
+    /// One-sided density, µg/√Hz.
+    DensityUgPerRtHz(f64),
+    /// Signal-to-noise ratio over 0…fs_out/2, dB.
+    SnrDb(f64),
+}
+
 impl NoiseSpec {
+    /// The white level: exactly one of `density_ug_per_rthz` and `snr_db`.
+    pub fn level(&self) -> Result<NoiseLevel> {
+        match (self.density_ug_per_rthz, self.snr_db) {
+            (Some(d), None) => Ok(NoiseLevel::DensityUgPerRtHz(d)),
+            (None, Some(s)) => Ok(NoiseLevel::SnrDb(s)),
+            (Some(density_ug_per_rthz), Some(snr_db)) => Err(SensorError::NoiseLevelAmbiguous {
+                density_ug_per_rthz,
+                snr_db,
+            }),
+            (None, None) => Err(SensorError::NoiseLevelMissing),
+        }
+    }
+
     /// Checks the noise fields; `nyquist_hz` is fs_in/2 (Hz).
     fn validate(&self, nyquist_hz: f64) -> Result<()> {
-        match (self.density_ug_per_rthz, self.snr_db) {
-            (Some(density_ug_per_rthz), Some(snr_db)) => {
-                return Err(SensorError::NoiseLevelAmbiguous {
-                    density_ug_per_rthz,
-                    snr_db,
-                });
-            }
-            (None, None) => return Err(SensorError::NoiseLevelMissing),
-            (Some(d), None) => require(
+        match self.level()? {
+            NoiseLevel::DensityUgPerRtHz(d) => require(
                 d.is_finite() && d >= 0.0,
                 "sensor.noise.density_ug_per_rthz",
                 d,
                 "finite and ≥ 0 (µg/√Hz)",
             )?,
-            (None, Some(s)) => require(s.is_finite(), "sensor.noise.snr_db", s, "finite (dB)")?,
+            NoiseLevel::SnrDb(s) => {
+                require(s.is_finite(), "sensor.noise.snr_db", s, "finite (dB)")?
+            }
         }
         if let Some(c) = self.pink_corner_hz {
             require(
