@@ -233,6 +233,11 @@ fn decimator_parameters() {
         field(lowpass_decimator(-1.0, 2, 1e3, 2e3, 90.0)),
         "fir.input_rate_hz"
     );
+    // 1 Hz of transition at 1 MHz would need ~5e6 taps.
+    assert_eq!(
+        field(lowpass_decimator(1e6, 1000, 400.0, 401.0, 90.0)),
+        "fir.stopband_hz"
+    );
 }
 
 /// A scenario's TOML round-trips; unknown fields are refused.

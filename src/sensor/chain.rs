@@ -74,7 +74,7 @@ pub fn acquire(
     let nominal = spec.sensitivity_v_per_m_s2;
     let actual = nominal * (1.0 + sensitivity_error);
 
-    let mut volts = clean.to_vec();
+    let mut volts = clean.to_vec(); // m/s² until scaled by the sensitivity
     if let Some(r) = &spec.resonance {
         Biquad::mounted_resonance(r.frequency_hz, r.quality_factor, input_rate_hz)
             .process_in_place(&mut volts);

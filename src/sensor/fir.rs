@@ -29,7 +29,8 @@ pub struct Decimator {
 
 /// A decimator from `input_rate_hz` by `factor` (≥ 1) whose low-pass is flat
 /// to `passband_hz` and attenuates by ≥ `attenuation_db` (20…150 dB) from
-/// `stopband_hz` up (0 < passband < stopband ≤ fs_in/2, all Hz). With
+/// `stopband_hz` up (0 < passband < stopband ≤ fs_in/2, all Hz; at most
+/// 16 385 taps: a narrower transition is an error). With
 /// factor 1 and a stopband at or beyond fs_in/2 there is nothing to remove:
 /// the decimator is an exact pass-through (no filtering).
 pub fn lowpass_decimator(
@@ -66,20 +67,35 @@ pub fn lowpass_decimator(
         attenuation_db,
         "20 to 150 (dB)",
     )?;
+    let (passband, stopband) = (passband_hz / input_rate_hz, stopband_hz / input_rate_hz);
     let taps = if pass_through {
         vec![1.0]
     } else {
-        kaiser_lowpass(
-            passband_hz / input_rate_hz,
-            stopband_hz / input_rate_hz,
-            attenuation_db,
-        )
+        require(
+            kaiser_order(passband, stopband, attenuation_db) < MAX_TAPS as f64,
+            "fir.stopband_hz",
+            stopband_hz,
+            "far enough above passband_hz for ≤ 16385 taps at this attenuation (decimate in stages)",
+        )?;
+        kaiser_lowpass(passband, stopband, attenuation_db)
     };
     Ok(Decimator {
         factor,
         input_rate_hz,
         taps,
     })
+}
+
+/// Longest filter designed. The design check costs ∝ taps² (15 ms at 461
+/// taps, seconds at this limit); 16 385 taps reach a factor of about 280
+/// with the chain's default 0.4/0.5 fs_out edges and 90 dB. Decimate in
+/// stages beyond.
+const MAX_TAPS: usize = 16_385;
+
+/// Kaiser's estimate of the filter order (taps − 1) for edges in cycles per
+/// sample and attenuation A (dB): (A − 7.95) / (2.285 · 2π Δf).
+fn kaiser_order(passband: f64, stopband: f64, attenuation_db: f64) -> f64 {
+    (attenuation_db - 7.95) / (2.285 * 2.0 * PI * (stopband - passband))
 }
 
 /// Kaiser-windowed sinc low-pass, edges in cycles per sample. Kaiser's
@@ -97,7 +113,7 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
     };
     let delta = 10f64.powf(-a / 20.0);
     let cutoff = 0.5 * (passband + stopband);
-    let estimate = ((a - 7.95) / (2.285 * 2.0 * PI * (stopband - passband))).ceil() as usize;
+    let estimate = kaiser_order(passband, stopband, a).ceil() as usize;
     let mut half = estimate.div_ceil(2).max(1);
     loop {
         let taps = kaiser_sinc(half, cutoff, beta);
