@@ -35,7 +35,9 @@ pub struct Acquired {
     /// decimator (same taps, same delay compensation) and nothing else —
     /// no sensitivity error, resonance, noise, high-pass or ADC.
     pub truth: Vec<f64>,
-    /// Output rate fs_out, Hz; sample k is at time k / fs_out.
+    /// Output rate fs_out, Hz; sample k is at time k / fs_out. The first and
+    /// last [`super::Decimator::edge_outputs`] samples of `samples` and
+    /// `truth` see the record's ends (the filter pads with zeros).
     pub sample_rate_hz: f64,
     /// What was drawn for this channel.
     pub realisation: SensorRealisation,
@@ -72,7 +74,7 @@ pub fn acquire(
     let nominal = spec.sensitivity_v_per_m_s2;
     let actual = nominal * (1.0 + sensitivity_error);
 
-    let mut volts = clean.to_vec();
+    let mut volts = clean.to_vec(); // m/s² until scaled by the sensitivity
     if let Some(r) = &spec.resonance {
         Biquad::mounted_resonance(r.frequency_hz, r.quality_factor, input_rate_hz)
             .process_in_place(&mut volts);

@@ -29,7 +29,8 @@ pub struct Decimator {
 
 /// A decimator from `input_rate_hz` by `factor` (≥ 1) whose low-pass is flat
 /// to `passband_hz` and attenuates by ≥ `attenuation_db` (20…150 dB) from
-/// `stopband_hz` up (0 < passband < stopband ≤ fs_in/2, all Hz). With
+/// `stopband_hz` up (0 < passband < stopband ≤ fs_in/2, all Hz; at most
+/// 16 385 taps: a narrower transition is an error). With
 /// factor 1 and a stopband at or beyond fs_in/2 there is nothing to remove:
 /// the decimator is an exact pass-through (no filtering).
 pub fn lowpass_decimator(
@@ -66,14 +67,17 @@ pub fn lowpass_decimator(
         attenuation_db,
         "20 to 150 (dB)",
     )?;
+    let (passband, stopband) = (passband_hz / input_rate_hz, stopband_hz / input_rate_hz);
     let taps = if pass_through {
         vec![1.0]
     } else {
-        kaiser_lowpass(
-            passband_hz / input_rate_hz,
-            stopband_hz / input_rate_hz,
-            attenuation_db,
-        )
+        require(
+            kaiser_order(passband, stopband, attenuation_db) < MAX_TAPS as f64,
+            "fir.stopband_hz",
+            stopband_hz,
+            "far enough above passband_hz for ≤ 16385 taps at this attenuation (decimate in stages)",
+        )?;
+        kaiser_lowpass(passband, stopband, attenuation_db)
     };
     Ok(Decimator {
         factor,
@@ -82,7 +86,24 @@ pub fn lowpass_decimator(
     })
 }
 
-/// Kaiser-windowed sinc low-pass, edges in cycles per sample.
+/// Longest filter designed. The design check costs ∝ taps² (15 ms at 461
+/// taps, seconds at this limit); 16 385 taps reach a factor of about 280
+/// with the chain's default 0.4/0.5 fs_out edges and 90 dB. Decimate in
+/// stages beyond.
+const MAX_TAPS: usize = 16_385;
+
+/// Kaiser's estimate of the filter order (taps − 1) for edges in cycles per
+/// sample and attenuation A (dB): (A − 7.95) / (2.285 · 2π Δf).
+fn kaiser_order(passband: f64, stopband: f64, attenuation_db: f64) -> f64 {
+    (attenuation_db - 7.95) / (2.285 * 2.0 * PI * (stopband - passband))
+}
+
+/// Kaiser-windowed sinc low-pass, edges in cycles per sample. Kaiser's
+/// length formula is an estimate (it can miss by a fraction of a dB): the
+/// design is checked on a grid of 64 points per 1/len over the stopband and
+/// lengthened by 2 taps until the gain there is ≤ 0.97 δ (the margin covers
+/// lobe peaks between grid points: 16 points per 1/len missed the first
+/// sidelobe's peak by 4 %, 64 points by ≈ 0.3 %).
 fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64> {
     let a = attenuation_db;
     let beta = if a > 50.0 {
@@ -90,21 +111,33 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
     } else {
         0.5842 * (a - 21.0).max(0.0).powf(0.4) + 0.07886 * (a - 21.0).max(0.0)
     };
-    let transition = 2.0 * PI * (stopband - passband);
-    let order = ((a - 7.95) / (2.285 * transition)).ceil() as usize;
-    let half = order.div_ceil(2);
+    let delta = 10f64.powf(-a / 20.0);
     let cutoff = 0.5 * (passband + stopband);
+    let estimate = kaiser_order(passband, stopband, a).ceil() as usize;
+    let mut half = estimate.div_ceil(2).max(1);
+    loop {
+        let taps = kaiser_sinc(half, cutoff, beta);
+        // Bounded: Kaiser's estimate is within a few taps for 20…150 dB.
+        if max_gain(&taps, stopband, 0.5) <= 0.97 * delta || half > 2 * estimate {
+            return taps;
+        }
+        half += 1;
+    }
+}
+
+/// 2·half + 1 taps of the sinc with `cutoff` (cycles/sample) under a Kaiser
+/// window of shape `beta`, normalised to unit DC gain.
+fn kaiser_sinc(half: usize, cutoff: f64, beta: f64) -> Vec<f64> {
     let i0_beta = bessel_i0(beta);
     let mut taps: Vec<f64> = (0..=2 * half)
         .map(|n| {
             let m = n as f64 - half as f64;
             let r = m / half as f64;
             let window = bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
-            let x = 2.0 * PI * cutoff * m;
             let sinc = if m == 0.0 {
                 2.0 * cutoff
             } else {
-                x.sin() / (PI * m)
+                (2.0 * PI * cutoff * m).sin() / (PI * m)
             };
             sinc * window
         })
@@ -112,6 +145,25 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
     let sum: f64 = taps.iter().sum();
     taps.iter_mut().for_each(|t| *t /= sum);
     taps
+}
+
+/// Largest |H(f)| of symmetric `taps` over [from, to] (cycles/sample), on a
+/// grid of 64 points per 1/len. The zero-phase response is the cosine
+/// series H = h_c + 2 Σ_m h_(c+m) cos(m ω), summed by Clenshaw's recurrence
+/// (no cosine per term: 15× faster than the direct sum here, error ~ len · ε).
+fn max_gain(taps: &[f64], from: f64, to: f64) -> f64 {
+    let half = taps.len() / 2;
+    let points = ((to - from) * 64.0 * taps.len() as f64).ceil() as usize;
+    (0..=points)
+        .map(|i| {
+            let x = (2.0 * PI * (from + (to - from) * i as f64 / points.max(1) as f64)).cos();
+            let (mut b1, mut b2) = (0.0, 0.0);
+            for t in taps[half + 1..].iter().rev() {
+                (b1, b2) = (2.0 * t + 2.0 * x * b1 - b2, b1);
+            }
+            (taps[half] + x * b1 - b2).abs()
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Modified Bessel function of the first kind, order 0, by its power series

@@ -161,6 +161,27 @@ impl AntiAliasSpec {
 }
 
 impl SensorSpec {
+    /// An ideal channel at `output_rate_hz` (Hz) with nominal sensitivity
+    /// `sensitivity_v_per_m_s2` (V/(m/s²)): exact sensitivity, no resonance,
+    /// high-pass or noise, the default anti-alias filter, a ±5 V 24-bit ADC.
+    /// A starting point to switch stages on.
+    pub fn ideal(output_rate_hz: f64, sensitivity_v_per_m_s2: f64) -> Self {
+        Self {
+            sensitivity_v_per_m_s2,
+            sensitivity_tolerance: 0.0,
+            resonance: None,
+            high_pass: None,
+            noise: None,
+            anti_alias: AntiAliasSpec::default(),
+            adc: AdcSpec {
+                full_scale_v: 5.0,
+                bits: 24,
+            },
+            output_rate_hz,
+            allow_nonstandard_rate: false,
+        }
+    }
+
     /// Checks every field against the chain's input rate `input_rate_hz`
     /// and returns the decimation factor fs_in / fs_out.
     pub fn validate(&self, input_rate_hz: f64) -> Result<usize> {
@@ -258,24 +279,41 @@ impl SensorSpec {
     }
 }
 
+/// How the white-noise level is set: the one of the two fields given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NoiseLevel {
+    /// One-sided density, µg/√Hz.
+    DensityUgPerRtHz(f64),
+    /// Signal-to-noise ratio over 0…fs_out/2, dB.
+    SnrDb(f64),
+}
+
 impl NoiseSpec {
+    /// The white level: exactly one of `density_ug_per_rthz` and `snr_db`.
+    pub fn level(&self) -> Result<NoiseLevel> {
+        match (self.density_ug_per_rthz, self.snr_db) {
+            (Some(d), None) => Ok(NoiseLevel::DensityUgPerRtHz(d)),
+            (None, Some(s)) => Ok(NoiseLevel::SnrDb(s)),
+            (Some(density_ug_per_rthz), Some(snr_db)) => Err(SensorError::NoiseLevelAmbiguous {
+                density_ug_per_rthz,
+                snr_db,
+            }),
+            (None, None) => Err(SensorError::NoiseLevelMissing),
+        }
+    }
+
     /// Checks the noise fields; `nyquist_hz` is fs_in/2 (Hz).
     fn validate(&self, nyquist_hz: f64) -> Result<()> {
-        match (self.density_ug_per_rthz, self.snr_db) {
-            (Some(density_ug_per_rthz), Some(snr_db)) => {
-                return Err(SensorError::NoiseLevelAmbiguous {
-                    density_ug_per_rthz,
-                    snr_db,
-                });
-            }
-            (None, None) => return Err(SensorError::NoiseLevelMissing),
-            (Some(d), None) => require(
+        match self.level()? {
+            NoiseLevel::DensityUgPerRtHz(d) => require(
                 d.is_finite() && d >= 0.0,
                 "sensor.noise.density_ug_per_rthz",
                 d,
                 "finite and ≥ 0 (µg/√Hz)",
             )?,
-            (None, Some(s)) => require(s.is_finite(), "sensor.noise.snr_db", s, "finite (dB)")?,
+            NoiseLevel::SnrDb(s) => {
+                require(s.is_finite(), "sensor.noise.snr_db", s, "finite (dB)")?
+            }
         }
         if let Some(c) = self.pink_corner_hz {
             require(
