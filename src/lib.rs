@@ -8,4 +8,5 @@ pub mod features;
 pub mod modal;
 pub mod model;
 pub mod plot;
+pub mod record;
 pub mod units;

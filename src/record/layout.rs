@@ -1,0 +1,94 @@
+//! Names shared by writer and reader: topics, channel-metadata keys,
+//! metadata-record and attachment names, and the sample → log-time map.
+
+/// Version of this layout, stored in the `rubsim.format` metadata record.
+pub const FORMAT_VERSION: &str = "1";
+
+/// Metadata record: the label (class, severity, sampled parameters, seed, version).
+pub const LABEL_RECORD: &str = "rubsim.label";
+/// Metadata record: flat scenario parameters.
+pub const PARAMETERS_RECORD: &str = "rubsim.parameters";
+/// Metadata record: layout facts (`format_version`, `start_time_ns`, …).
+pub const FORMAT_RECORD: &str = "rubsim.format";
+/// Attachment holding the full nested scenario configuration.
+pub const SCENARIO_ATTACHMENT: &str = "scenario.json";
+/// Media type of [`SCENARIO_ATTACHMENT`].
+pub const SCENARIO_MEDIA_TYPE: &str = "application/json";
+
+/// Channel-metadata keys. Values are text; numbers are written with Rust's
+/// shortest round-trip formatting, so they parse back bit-exact.
+pub mod key {
+    /// What the channel carries: one of the `role` constants.
+    pub const ROLE: &str = "role";
+    /// Signal name, or spool name for tach and speed channels.
+    pub const NAME: &str = "name";
+    /// Unit of the channel's values (`m/s^2`, `N`, `s`, `rpm`, `1`).
+    pub const UNIT: &str = "unit";
+    /// Rate of the channel's samples in Hz (absent for tach and events).
+    pub const SAMPLE_RATE_HZ: &str = "sample_rate_hz";
+    /// Total number of values: samples, pulses or events.
+    pub const COUNT: &str = "count";
+    /// Samples per block message (block channels only).
+    pub const BLOCK_SAMPLES: &str = "block_samples";
+    /// Topic of the full-rate signal a preview was derived from.
+    pub const SOURCE_TOPIC: &str = "source_topic";
+    /// How a preview was derived from its source.
+    pub const FILTER: &str = "filter";
+    /// Prefix of the caller's sensor metadata keys (`sensor.position`, …).
+    pub const SENSOR_PREFIX: &str = "sensor.";
+}
+
+/// Values of [`key::ROLE`].
+pub mod role {
+    /// Accelerometer signal, full rate, blocks.
+    pub const ACCEL: &str = "accel";
+    /// Ground-truth signal, full rate, blocks.
+    pub const TRUTH: &str = "truth";
+    /// Low-passed per-sample preview of an accel or truth signal.
+    pub const PREVIEW: &str = "preview";
+    /// Tachometer pulses of one spool.
+    pub const TACH: &str = "tach";
+    /// Rotor speed of one spool.
+    pub const SPEED: &str = "speed";
+    /// Rub contact episodes.
+    pub const RUB_EVENTS: &str = "rub_events";
+    /// Contact flags in blocks.
+    pub const RUB_STATE: &str = "rub_state";
+}
+
+/// Topic of a full-rate signal: `/accel/<name>` or `/truth/<name>`.
+pub fn signal_topic(role: &str, name: &str) -> String {
+    format!("/{role}/{name}")
+}
+
+/// Topic of a signal's preview: `<source topic>/preview`.
+pub fn preview_topic(source_topic: &str) -> String {
+    format!("{source_topic}/preview")
+}
+
+/// Topic of a spool's tach pulses: `/tach/<spool>`.
+pub fn tach_topic(spool: &str) -> String {
+    format!("/tach/{spool}")
+}
+
+/// Topic of a spool's rotor speed: `/speed/<spool>`.
+pub fn speed_topic(spool: &str) -> String {
+    format!("/speed/{spool}")
+}
+
+/// Topic of the rub events.
+pub const RUB_EVENTS_TOPIC: &str = "/rub/events";
+/// Topic of the rub contact state.
+pub const RUB_STATE_TOPIC: &str = "/rub/state";
+
+/// Log time in ns of sample `index` of a series at `rate_hz` that starts
+/// at `start_ns`, rounded to the nearest ns.
+pub fn sample_time_ns(start_ns: u64, index: usize, rate_hz: f64) -> u64 {
+    seconds_to_ns(start_ns, index as f64 / rate_hz)
+}
+
+/// Log time in ns of `t_s` seconds after `start_ns`, rounded to the nearest
+/// ns (`t_s` ≥ 0, checked by the writer's validation).
+pub fn seconds_to_ns(start_ns: u64, t_s: f64) -> u64 {
+    start_ns + (t_s * 1e9).round() as u64
+}

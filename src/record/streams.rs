@@ -1,0 +1,229 @@
+//! What goes into a file: one stream (channel + its messages) per signal,
+//! preview, tach train, speed series, the rub events and the rub state.
+//! Streams are listed in a fixed order, which is also their channel order.
+
+use std::collections::BTreeMap;
+
+use prost::{Message, Name};
+
+use super::interleave::{Messages, Timed};
+use super::layout::{self, key, role};
+use super::messages::{self as msg, KeyValuePair};
+use super::preview;
+use super::recording::{Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain};
+use super::writer::WriteOptions;
+
+/// One channel to write: its topic, schema name, metadata and messages.
+pub(crate) struct Stream<'a> {
+    pub topic: String,
+    pub schema: String,
+    pub metadata: BTreeMap<String, String>,
+    pub messages: Messages<'a>,
+}
+
+/// Every stream of `rec`, in channel order: accel signals (each followed
+/// by its preview), truth signals (likewise), tach, speeds, rub events,
+/// rub state.
+pub(crate) fn streams<'a>(rec: &'a Recording, opts: &WriteOptions) -> Vec<Stream<'a>> {
+    let start = rec.start_time_ns;
+    let signals = (rec.accel.iter().map(|s| (role::ACCEL, s)))
+        .chain(rec.truth.iter().map(|s| (role::TRUTH, s)))
+        .flat_map(|(role, s)| {
+            let block = block_stream(role, s, start, opts);
+            let preview = preview_stream(&block.topic, s, start, opts);
+            [block, preview]
+        });
+    signals
+        .chain(rec.tach.iter().map(|t| tach_stream(t, start)))
+        .chain(rec.speeds.iter().map(|s| speed_stream(s, start)))
+        .chain([
+            events_stream(&rec.rub_events, start),
+            state_stream(&rec.rub_state, start, opts),
+        ])
+        .collect()
+}
+
+/// Samples per block message for a series at `rate_hz` (at least 1).
+fn block_len(rate_hz: f64, opts: &WriteOptions) -> usize {
+    ((rate_hz * opts.block_duration_s).round() as usize).max(1)
+}
+
+fn metadata(pairs: &[(&str, String)]) -> BTreeMap<String, String> {
+    pairs
+        .iter()
+        .map(|(k, v)| ((*k).to_owned(), v.clone()))
+        .collect()
+}
+
+fn block_stream<'a>(role: &str, s: &'a Signal, start: u64, opts: &WriteOptions) -> Stream<'a> {
+    let block = block_len(s.sample_rate_hz, opts);
+    let mut meta = metadata(&[
+        (key::ROLE, role.to_owned()),
+        (key::NAME, s.name.clone()),
+        (key::UNIT, s.unit.clone()),
+        (key::SAMPLE_RATE_HZ, s.sample_rate_hz.to_string()),
+        (key::COUNT, s.samples.len().to_string()),
+        (key::BLOCK_SAMPLES, block.to_string()),
+    ]);
+    meta.extend(
+        (s.metadata.iter()).map(|(k, v)| (format!("{}{k}", key::SENSOR_PREFIX), v.clone())),
+    );
+    let rate = s.sample_rate_hz;
+    Stream {
+        topic: layout::signal_topic(role, &s.name),
+        schema: msg::SampleBlock::full_name(),
+        metadata: meta,
+        messages: Box::new(s.samples.chunks(block).enumerate().map(move |(b, chunk)| {
+            let first = b * block;
+            Timed {
+                log_time_ns: layout::sample_time_ns(start, first, rate),
+                data: msg::SampleBlock {
+                    first_sample: first as u64,
+                    samples: chunk.to_vec(),
+                }
+                .encode_to_vec(),
+            }
+        })),
+    }
+}
+
+fn preview_stream<'a>(source: &str, s: &'a Signal, start: u64, opts: &WriteOptions) -> Stream<'a> {
+    let rate = preview::preview_rate(s.sample_rate_hz, opts.preview_rate_hz);
+    let count = preview::preview_len(s.samples.len(), s.sample_rate_hz, rate);
+    let values = preview::preview(&s.samples, s.sample_rate_hz, rate);
+    Stream {
+        topic: layout::preview_topic(source),
+        schema: msg::Sample::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::PREVIEW.to_owned()),
+            (key::NAME, s.name.clone()),
+            (key::UNIT, s.unit.clone()),
+            (key::SAMPLE_RATE_HZ, rate.to_string()),
+            (key::COUNT, count.to_string()),
+            (key::SOURCE_TOPIC, source.to_owned()),
+            (key::FILTER, preview::FILTER.to_owned()),
+        ]),
+        messages: Box::new(values.enumerate().map(move |(k, value)| Timed {
+            log_time_ns: layout::sample_time_ns(start, k, rate),
+            data: msg::Sample { value }.encode_to_vec(),
+        })),
+    }
+}
+
+fn tach_stream(t: &TachTrain, start: u64) -> Stream<'_> {
+    Stream {
+        topic: layout::tach_topic(&t.spool),
+        schema: msg::TachPulse::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::TACH.to_owned()),
+            (key::NAME, t.spool.clone()),
+            (key::UNIT, "s".to_owned()),
+            (key::COUNT, t.pulse_times_s.len().to_string()),
+        ]),
+        messages: Box::new(t.pulse_times_s.iter().map(move |&time_s| Timed {
+            log_time_ns: layout::seconds_to_ns(start, time_s),
+            data: msg::TachPulse { time_s }.encode_to_vec(),
+        })),
+    }
+}
+
+fn speed_stream(s: &SpeedSeries, start: u64) -> Stream<'_> {
+    let rate = s.sample_rate_hz;
+    Stream {
+        topic: layout::speed_topic(&s.spool),
+        schema: msg::RotorSpeed::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::SPEED.to_owned()),
+            (key::NAME, s.spool.clone()),
+            (key::UNIT, "rpm".to_owned()),
+            (key::SAMPLE_RATE_HZ, rate.to_string()),
+            (key::COUNT, s.rpm.len().to_string()),
+        ]),
+        messages: Box::new(s.rpm.iter().enumerate().map(move |(k, &rpm)| Timed {
+            log_time_ns: layout::sample_time_ns(start, k, rate),
+            data: msg::RotorSpeed { rpm }.encode_to_vec(),
+        })),
+    }
+}
+
+fn events_stream(events: &[RubEvent], start: u64) -> Stream<'_> {
+    Stream {
+        topic: layout::RUB_EVENTS_TOPIC.to_owned(),
+        schema: msg::RubEvent::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::RUB_EVENTS.to_owned()),
+            (key::UNIT, "s, N, m".to_owned()),
+            (key::COUNT, events.len().to_string()),
+        ]),
+        messages: Box::new(events.iter().map(move |e| Timed {
+            log_time_ns: layout::seconds_to_ns(start, e.start_s),
+            data: event_message(e, start).encode_to_vec(),
+        })),
+    }
+}
+
+fn event_message(e: &RubEvent, start: u64) -> msg::RubEvent {
+    let text = [
+        ("blade", e.blade.to_string()),
+        ("peak_force_n", e.peak_force_n.to_string()),
+        ("peak_penetration_m", e.peak_penetration_m.to_string()),
+        ("start_s", e.start_s.to_string()),
+        ("end_s", e.end_s.to_string()),
+    ];
+    msg::RubEvent {
+        start_time: Some(timestamp(layout::seconds_to_ns(start, e.start_s))),
+        end_time: Some(timestamp(layout::seconds_to_ns(start, e.end_s))),
+        metadata: (text.into_iter())
+            .map(|(key, value)| KeyValuePair {
+                key: key.to_owned(),
+                value,
+            })
+            .collect(),
+        blade: e.blade,
+        peak_force_n: e.peak_force_n,
+        peak_penetration_m: e.peak_penetration_m,
+        start_s: e.start_s,
+        end_s: e.end_s,
+    }
+}
+
+fn timestamp(ns: u64) -> prost_types::Timestamp {
+    prost_types::Timestamp {
+        seconds: (ns / 1_000_000_000) as i64,
+        nanos: (ns % 1_000_000_000) as i32,
+    }
+}
+
+fn state_stream<'a>(s: &'a RubState, start: u64, opts: &WriteOptions) -> Stream<'a> {
+    let block = block_len(s.sample_rate_hz, opts);
+    let rate = s.sample_rate_hz;
+    Stream {
+        topic: layout::RUB_STATE_TOPIC.to_owned(),
+        schema: msg::RubStateBlock::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::RUB_STATE.to_owned()),
+            (key::UNIT, "1".to_owned()),
+            (key::SAMPLE_RATE_HZ, rate.to_string()),
+            (key::COUNT, s.in_contact.len().to_string()),
+            (key::BLOCK_SAMPLES, block.to_string()),
+        ]),
+        messages: Box::new(
+            s.in_contact
+                .chunks(block)
+                .enumerate()
+                .map(move |(b, chunk)| {
+                    let first = b * block;
+                    let touching = chunk.iter().filter(|&&c| c).count();
+                    Timed {
+                        log_time_ns: layout::sample_time_ns(start, first, rate),
+                        data: msg::RubStateBlock {
+                            first_sample: first as u64,
+                            in_contact: chunk.iter().map(|&c| u8::from(c)).collect(),
+                            duty: touching as f32 / chunk.len() as f32,
+                        }
+                        .encode_to_vec(),
+                    }
+                }),
+        ),
+    }
+}

@@ -1,0 +1,138 @@
+//! A cheap look at a recording for `rubsim inspect`: the label, parameters
+//! and channel list with durations, read from the summary section and the
+//! metadata records only (no message data is read or decompressed).
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::{Read, Seek, SeekFrom};
+use std::path::Path;
+
+use mcap::records::{Metadata, Record};
+use mcap::sans_io::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+use mcap::{McapError, McapResult};
+
+use super::RecordError;
+use super::parse::{ChannelInfo, FileRecords, format_error};
+
+/// What [`summary`] tells about a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordingSummary {
+    /// Absolute time of sample 0, ns since the Unix epoch.
+    pub start_time_ns: u64,
+    /// The `rubsim.label` metadata record.
+    pub label: BTreeMap<String, String>,
+    /// The `rubsim.parameters` metadata record.
+    pub parameters: BTreeMap<String, String>,
+    /// Every channel, in channel-id order.
+    pub channels: Vec<ChannelSummary>,
+    /// Messages in the file, all channels.
+    pub message_count: u64,
+    /// File size in bytes.
+    pub file_bytes: u64,
+}
+
+/// One channel of a [`RecordingSummary`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelSummary {
+    pub topic: String,
+    /// `accel`, `truth`, `preview`, `tach`, `speed`, `rub_events` or `rub_state`.
+    pub role: String,
+    /// Signal or spool name; empty for the rub channels.
+    pub name: String,
+    /// Unit of the values.
+    pub unit: String,
+    /// Sample rate in Hz; `None` for tach pulses and rub events.
+    pub sample_rate_hz: Option<f64>,
+    /// Samples, pulses or events.
+    pub count: usize,
+    /// `count / sample_rate_hz` in s, for sampled channels.
+    pub duration_s: Option<f64>,
+    /// Messages on this channel.
+    pub messages: u64,
+}
+
+/// Reads the summary of the recording at `path`.
+pub fn summary(path: &Path) -> Result<RecordingSummary, RecordError> {
+    let mcap_error = |source| RecordError::Mcap {
+        path: path.to_owned(),
+        action: "read summary",
+        source,
+    };
+    let mut file = File::open(path).map_err(|source| RecordError::Io {
+        path: path.to_owned(),
+        action: "open",
+        source,
+    })?;
+    let file_bytes = (file.metadata())
+        .map_err(|source| RecordError::Io {
+            path: path.to_owned(),
+            action: "stat",
+            source,
+        })?
+        .len();
+    let summary = read_summary(&mut file, file_bytes)
+        .map_err(mcap_error)?
+        .ok_or_else(|| format_error(path, "no summary section".into()))?;
+    let metadata = (summary.metadata_indexes.iter())
+        .map(|index| read_metadata(&mut file, index.offset, index.length))
+        .collect::<McapResult<_>>()
+        .map_err(mcap_error)?;
+    let records = FileRecords::new(path, metadata)?;
+    let stats = summary.stats.unwrap_or_default();
+    let mut channels: Vec<_> = summary.channels.values().collect();
+    channels.sort_by_key(|c| c.id);
+    let channels = (channels.into_iter())
+        .map(|channel| {
+            let info = ChannelInfo::new(path, channel)?;
+            Ok(ChannelSummary {
+                topic: info.topic.to_owned(),
+                role: info.role.to_owned(),
+                name: info.name.to_owned(),
+                unit: info.unit.to_owned(),
+                sample_rate_hz: info.sample_rate_hz,
+                count: info.count,
+                duration_s: info.sample_rate_hz.map(|rate| info.count as f64 / rate),
+                messages: (stats.channel_message_counts.get(&channel.id).copied()).unwrap_or(0),
+            })
+        })
+        .collect::<Result<_, RecordError>>()?;
+    Ok(RecordingSummary {
+        start_time_ns: records.start_time_ns,
+        label: records.label,
+        parameters: records.parameters,
+        channels,
+        message_count: stats.message_count,
+        file_bytes,
+    })
+}
+
+/// The summary section, read by seeking to it (the data section is skipped).
+fn read_summary(file: &mut File, size: u64) -> McapResult<Option<mcap::Summary>> {
+    let mut reader =
+        SummaryReader::new_with_options(SummaryReaderOptions::default().with_file_size(size));
+    while let Some(event) = reader.next_event() {
+        match event? {
+            SummaryReadEvent::ReadRequest(n) => {
+                let read = file.read(reader.insert(n))?;
+                reader.notify_read(read);
+            }
+            SummaryReadEvent::SeekRequest(to) => reader.notify_seeked(file.seek(to)?),
+        }
+    }
+    Ok(reader.finish())
+}
+
+/// The metadata record of `length` bytes at `offset` (opcode, u64 length, body).
+fn read_metadata(file: &mut File, offset: u64, length: u64) -> McapResult<Metadata> {
+    const HEADER: usize = 1 + 8;
+    let mut record = vec![0; usize::try_from(length).map_err(|_| McapError::BadIndex)?];
+    file.seek(SeekFrom::Start(offset))?;
+    file.read_exact(&mut record)?;
+    if record.len() < HEADER {
+        return Err(McapError::BadIndex);
+    }
+    match mcap::parse_record(record[0], &record[HEADER..])? {
+        Record::Metadata(metadata) => Ok(metadata),
+        _ => Err(McapError::BadIndex),
+    }
+}

@@ -1,0 +1,137 @@
+//! Writes a [`Recording`] as one MCAP file: protobuf messages interleaved
+//! in log-time order, then the label, parameters and format metadata
+//! records and the `scenario.json` attachment. The output is
+//! byte-deterministic (single-threaded zstd) and appears atomically.
+
+use std::borrow::Cow;
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use mcap::records::{MessageHeader, Metadata};
+use mcap::{Attachment, Compression, McapError, McapResult, Writer};
+
+use super::atomic::write_atomically;
+use super::interleave::merge;
+use super::layout::{self, FORMAT_RECORD, LABEL_RECORD, PARAMETERS_RECORD};
+use super::schema::{MESSAGE_ENCODING, SCHEMA_ENCODING, descriptor_set};
+use super::streams::streams;
+use super::validate::validate;
+use super::{RecordError, Recording};
+
+/// Layout choices; the defaults are the documented layout.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WriteOptions {
+    /// Duration of one block message in s (0.01 s = 256 samples at 25.6 kHz).
+    pub block_duration_s: f64,
+    /// Rate of the per-sample preview channels in Hz.
+    pub preview_rate_hz: f64,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        Self {
+            block_duration_s: 0.01,
+            preview_rate_hz: 1000.0,
+        }
+    }
+}
+
+/// Writes `rec` to `path` with the default [`WriteOptions`].
+pub fn write(path: &Path, rec: &Recording) -> Result<(), RecordError> {
+    write_with(path, rec, &WriteOptions::default())
+}
+
+/// Writes `rec` to `path`. The file appears only when complete; on error
+/// nothing is left behind and an existing file at `path` is untouched.
+pub fn write_with(path: &Path, rec: &Recording, opts: &WriteOptions) -> Result<(), RecordError> {
+    validate(rec, opts).map_err(|what| RecordError::Invalid {
+        path: path.to_owned(),
+        what,
+    })?;
+    write_atomically(path, |file| {
+        encode(file, rec, opts).map_err(|source| RecordError::Mcap {
+            path: path.to_owned(),
+            action: "write",
+            source,
+        })
+    })
+}
+
+/// The whole file, written to `file`, which is handed back flushed.
+fn encode(file: File, rec: &Recording, opts: &WriteOptions) -> McapResult<File> {
+    let mut writer = mcap::WriteOptions::new()
+        .compression(Some(Compression::Zstd))
+        .compression_threads(0)
+        .library(concat!("rubsim/", env!("CARGO_PKG_VERSION")))
+        .create(BufWriter::new(file))?;
+    write_messages(&mut writer, rec, opts)?;
+    write_records(&mut writer, rec, opts)?;
+    writer.finish()?;
+    (writer.into_inner().into_inner()).map_err(|e| McapError::Io(e.into_error()))
+}
+
+/// Registers every channel, then writes all messages merged by log time.
+fn write_messages<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    rec: &Recording,
+    opts: &WriteOptions,
+) -> McapResult<()> {
+    let descriptors = descriptor_set();
+    let mut channels = Vec::new();
+    let mut sources = Vec::new();
+    for stream in streams(rec, opts) {
+        let schema = writer.add_schema(&stream.schema, SCHEMA_ENCODING, &descriptors)?;
+        let channel =
+            writer.add_channel(schema, &stream.topic, MESSAGE_ENCODING, &stream.metadata)?;
+        channels.push(channel);
+        sources.push(stream.messages);
+    }
+    let mut sequences = vec![0u32; channels.len()];
+    for (i, message) in merge(sources) {
+        let header = MessageHeader {
+            channel_id: channels[i],
+            sequence: sequences[i],
+            log_time: message.log_time_ns,
+            publish_time: message.log_time_ns,
+        };
+        writer.write_to_known_channel(&header, &message.data)?;
+        sequences[i] += 1;
+    }
+    Ok(())
+}
+
+/// Metadata records and the scenario attachment, once, after the messages
+/// (each closes the current chunk).
+fn write_records<W: std::io::Write + std::io::Seek>(
+    writer: &mut Writer<W>,
+    rec: &Recording,
+    opts: &WriteOptions,
+) -> McapResult<()> {
+    let format = [
+        ("format_version", layout::FORMAT_VERSION.to_owned()),
+        ("start_time_ns", rec.start_time_ns.to_string()),
+        ("block_duration_s", opts.block_duration_s.to_string()),
+        ("preview_rate_hz", opts.preview_rate_hz.to_string()),
+        ("rubsim_version", env!("CARGO_PKG_VERSION").to_owned()),
+    ];
+    let records: [(&str, BTreeMap<String, String>); 3] = [
+        (LABEL_RECORD, rec.label.clone()),
+        (PARAMETERS_RECORD, rec.parameters.clone()),
+        (FORMAT_RECORD, format.map(|(k, v)| (k.to_owned(), v)).into()),
+    ];
+    for (name, metadata) in records {
+        writer.write_metadata(&Metadata {
+            name: name.to_owned(),
+            metadata,
+        })?;
+    }
+    writer.attach(&Attachment {
+        log_time: rec.start_time_ns,
+        create_time: rec.start_time_ns,
+        name: layout::SCENARIO_ATTACHMENT.to_owned(),
+        media_type: layout::SCENARIO_MEDIA_TYPE.to_owned(),
+        data: Cow::Borrowed(rec.scenario_json.as_bytes()),
+    })
+}

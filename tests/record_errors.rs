@@ -1,0 +1,92 @@
+//! Failed writes leave no file behind and never destroy an existing one;
+//! bad input files give errors that name the file.
+
+mod record_support;
+
+use std::fs;
+use std::path::Path;
+
+use record_support::{scratch_dir, synthetic};
+use rubsim::record::{self, RecordError};
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = (fs::read_dir(dir).unwrap())
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn missing_directory_is_a_clear_error() {
+    let dir = scratch_dir("record_missing_dir");
+    let path = dir.join("no_such_dir").join("run.mcap");
+    let err = record::write(&path, &synthetic(1)).unwrap_err();
+    let text = err.to_string();
+    println!("{text}");
+    assert!(matches!(err, RecordError::Io { .. }), "{err:?}");
+    assert!(
+        text.contains("no_such_dir") && text.contains("create temporary file"),
+        "{text}"
+    );
+    assert!(entries(&dir).is_empty());
+}
+
+#[test]
+fn failed_rename_removes_the_temporary_file_and_keeps_the_target() {
+    // The whole file is written, then renaming it onto a non-empty
+    // directory fails: the last possible moment of failure.
+    let dir = scratch_dir("record_rename_fails");
+    let target = dir.join("run.mcap");
+    fs::create_dir(&target).unwrap();
+    fs::write(target.join("keep.txt"), "precious").unwrap();
+    let err = record::write(&target, &synthetic(1)).unwrap_err();
+    println!("{err}");
+    assert!(err.to_string().contains("rename into place"), "{err}");
+    assert_eq!(entries(&dir), ["run.mcap"]);
+    assert_eq!(
+        fs::read_to_string(target.join("keep.txt")).unwrap(),
+        "precious"
+    );
+}
+
+#[test]
+fn invalid_recording_keeps_the_existing_file() {
+    let dir = scratch_dir("record_invalid");
+    let path = dir.join("run.mcap");
+    fs::write(&path, "previous recording").unwrap();
+    let mut rec = synthetic(1);
+    rec.truth[1].name = rec.truth[0].name.clone();
+    let err = record::write(&path, &rec).unwrap_err();
+    println!("{err}");
+    assert!(matches!(err, RecordError::Invalid { .. }), "{err:?}");
+    assert!(err.to_string().contains("appears twice"), "{err}");
+    rec = synthetic(1);
+    rec.accel[0].sample_rate_hz = f64::NAN;
+    let err = record::write(&path, &rec).unwrap_err();
+    assert!(err.to_string().contains("sample_rate_hz = NaN"), "{err}");
+    assert_eq!(fs::read_to_string(&path).unwrap(), "previous recording");
+    assert_eq!(entries(&dir), ["run.mcap"]);
+}
+
+#[test]
+fn garbage_and_truncated_files_are_errors_naming_the_file() {
+    let dir = scratch_dir("record_bad_input");
+    let garbage = dir.join("garbage.mcap");
+    fs::write(&garbage, "not an mcap file at all").unwrap();
+    for err in [
+        record::read(&garbage).unwrap_err(),
+        record::summary(&garbage).unwrap_err(),
+    ] {
+        assert!(err.to_string().contains("garbage.mcap"), "{err}");
+    }
+    let good = dir.join("good.mcap");
+    record::write(&good, &synthetic(2)).unwrap();
+    let bytes = fs::read(&good).unwrap();
+    let truncated = dir.join("truncated.mcap");
+    fs::write(&truncated, &bytes[..bytes.len() / 2]).unwrap();
+    let err = record::read(&truncated).unwrap_err();
+    println!("{err}");
+    assert!(err.to_string().contains("truncated.mcap"), "{err}");
+    assert!(record::read(&dir.join("absent.mcap")).is_err());
+}

@@ -1,0 +1,171 @@
+"""Load one rubsim MCAP recording (format version 1) into numpy arrays.
+
+Needs only numpy, mcap and mcap-protobuf-support (see tools/python_env.sh).
+Messages are read in one pass in file order with the protobuf decoder; the
+label, parameters and scenario come from the metadata records and the
+``scenario.json`` attachment. Samples come back bit-exact as float32 (the
+file stores packed float32), tach times, speeds and event values as float64.
+Units: accelerations m/s^2, forces N, times s, speeds rpm (every signal's
+unit is also in ``Signal.unit``). Time 0 is ``start_time_ns`` (ns since the
+Unix epoch).
+
+    rec = rubsim_mcap.load("run.mcap")
+    x = rec.accel["a1"].samples          # np.float32 array
+    y = rec.label["class"]
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+from mcap.reader import NonSeekingReader, SeekingReader
+from mcap_protobuf.decoder import DecoderFactory
+
+FORMAT_VERSION = "1"
+SENSOR_PREFIX = "sensor."
+SIGNAL_ROLES = ("accel", "truth", "preview")
+
+
+@dataclass
+class Signal:
+    """A uniformly sampled signal; sample k is at k / sample_rate_hz s."""
+
+    name: str
+    unit: str
+    sample_rate_hz: float
+    samples: np.ndarray
+    metadata: dict = field(default_factory=dict)
+
+
+@dataclass
+class Recording:
+    """Everything one file holds, as numpy arrays and dicts."""
+
+    start_time_ns: int
+    accel: dict  # name -> Signal (m/s^2)
+    truth: dict  # name -> Signal (clean acceleration m/s^2, force N, ...)
+    previews: dict  # source topic -> Signal (low-passed, one sample per message)
+    tach: dict  # spool -> float64 pulse times, s
+    speeds: dict  # spool -> Signal of float64 rpm
+    rub_events: list  # dicts: start_s, end_s, blade, peak_force_n, peak_penetration_m
+    rub_state: Signal  # uint8 0/1 per sample, unit "1"
+    label: dict
+    parameters: dict
+    scenario: dict
+    channels: dict  # topic -> channel metadata dict
+
+
+def load(
+    path,
+    validate_crcs: bool = False,
+    on_message: Optional[Callable[[str, int], None]] = None,
+) -> Recording:
+    """Reads the recording at ``path``.
+
+    ``validate_crcs`` checks chunk and data-section CRCs while reading;
+    ``on_message(topic, log_time_ns)`` is called for every message in file
+    order. Raises ValueError when the file is not a well-formed recording.
+    """
+    with open(path, "rb") as f:
+        seeking = SeekingReader(f)
+        summary = seeking.get_summary()
+        if summary is None:
+            raise ValueError(f"{path}: no summary section")
+        records = {m.name: dict(m.metadata) for m in seeking.iter_metadata()}
+        attachments = {a.name: a.data for a in seeking.iter_attachments()}
+    fmt = records.get("rubsim.format", {})
+    if fmt.get("format_version") != FORMAT_VERSION:
+        raise ValueError(f"{path}: format version {fmt.get('format_version')!r}, expected 1")
+    if "scenario.json" not in attachments:
+        raise ValueError(f"{path}: no scenario.json attachment")
+
+    channels = {c.topic: dict(c.metadata) for c in summary.channels.values()}
+    parts: dict = {topic: [] for topic in channels}
+    with open(path, "rb") as f:
+        reader = NonSeekingReader(f, validate_crcs=validate_crcs, decoder_factories=[DecoderFactory()])
+        for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
+            if on_message is not None:
+                on_message(channel.topic, message.log_time)
+            parts[channel.topic].append(decoded)
+
+    rec = Recording(
+        start_time_ns=int(fmt["start_time_ns"]),
+        accel={},
+        truth={},
+        previews={},
+        tach={},
+        speeds={},
+        rub_events=[],
+        rub_state=Signal("rub_state", "1", 0.0, np.zeros(0, np.uint8)),
+        label=records.get("rubsim.label", {}),
+        parameters=records.get("rubsim.parameters", {}),
+        scenario=json.loads(attachments["scenario.json"]),
+        channels=channels,
+    )
+    ordered = sorted(summary.channels.values(), key=lambda c: c.id)
+    for topic, meta in ((c.topic, channels[c.topic]) for c in ordered):
+        _add_channel(rec, topic, meta, parts[topic], path)
+    return rec
+
+
+def _add_channel(rec: Recording, topic: str, meta: dict, messages: list, path) -> None:
+    role = meta["role"]
+    count = int(meta["count"])
+    if role in ("accel", "truth", "rub_state"):
+        values = _blocks(messages, np.uint8 if role == "rub_state" else np.float32, topic, path)
+    elif role == "preview":
+        values = np.array([m.value for m in messages], dtype=np.float32)
+    elif role == "tach":
+        values = np.array([m.time_s for m in messages], dtype=np.float64)
+    elif role == "speed":
+        values = np.array([m.rpm for m in messages], dtype=np.float64)
+    elif role == "rub_events":
+        values = [
+            {
+                "start_s": e.start_s,
+                "end_s": e.end_s,
+                "blade": e.blade,
+                "peak_force_n": e.peak_force_n,
+                "peak_penetration_m": e.peak_penetration_m,
+            }
+            for e in messages
+        ]
+    else:
+        raise ValueError(f"{path}: {topic}: unknown role {role!r}")
+    if len(values) != count:
+        raise ValueError(f"{path}: {topic}: {len(values)} values, metadata says {count}")
+
+    rate = float(meta["sample_rate_hz"]) if "sample_rate_hz" in meta else 0.0
+    sensor = {k[len(SENSOR_PREFIX):]: v for k, v in meta.items() if k.startswith(SENSOR_PREFIX)}
+    signal = Signal(meta.get("name", ""), meta["unit"], rate, values, sensor)
+    if role == "accel":
+        rec.accel[signal.name] = signal
+    elif role == "truth":
+        rec.truth[signal.name] = signal
+    elif role == "preview":
+        rec.previews[meta["source_topic"]] = signal
+    elif role == "tach":
+        rec.tach[signal.name] = values
+    elif role == "speed":
+        rec.speeds[signal.name] = signal
+    elif role == "rub_events":
+        rec.rub_events = values
+    else:
+        rec.rub_state = signal
+
+
+def _blocks(messages: list, dtype, topic: str, path) -> np.ndarray:
+    """Concatenates block messages, checking that each starts where the last ended."""
+    chunks = []
+    filled = 0
+    for m in messages:
+        if m.first_sample != filled:
+            raise ValueError(f"{path}: {topic}: block at sample {m.first_sample}, expected {filled}")
+        data = m.in_contact if dtype == np.uint8 else m.samples
+        chunk = np.frombuffer(data, dtype=np.uint8) if dtype == np.uint8 else np.asarray(data, dtype=dtype)
+        chunks.append(chunk)
+        filled += len(chunk)
+    return np.concatenate(chunks) if chunks else np.zeros(0, dtype)
