@@ -8,7 +8,7 @@ use std::fs;
 use std::time::Instant;
 
 use record_support::{scratch_dir, two_second_run};
-use rubsim::record;
+use rubsim::record::{self, WriteOptions};
 
 #[test]
 fn two_second_recording_size() {
@@ -43,4 +43,16 @@ fn two_second_recording_size() {
         size < 2 * raw as u64,
         "file {size} B is over twice the raw samples"
     );
+
+    // What the per-sample preview costs: the same data at other preview rates.
+    for preview_rate_hz in [2000.0, 1.0] {
+        let opts = WriteOptions {
+            preview_rate_hz,
+            ..WriteOptions::default()
+        };
+        let other = dir.join(format!("preview_{preview_rate_hz}.mcap"));
+        record::write_with(&other, &rec, &opts).unwrap();
+        let size = fs::metadata(&other).unwrap().len();
+        println!("  with preview at {preview_rate_hz} Hz: {size} B ({:.2} MB)", size as f64 / 1e6);
+    }
 }
