@@ -53,6 +53,9 @@ fn two_second_recording_size() {
         let other = dir.join(format!("preview_{preview_rate_hz}.mcap"));
         record::write_with(&other, &rec, &opts).unwrap();
         let size = fs::metadata(&other).unwrap().len();
-        println!("  with preview at {preview_rate_hz} Hz: {size} B ({:.2} MB)", size as f64 / 1e6);
+        println!(
+            "  with preview at {preview_rate_hz} Hz: {size} B ({:.2} MB)",
+            size as f64 / 1e6
+        );
     }
 }

@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+sys.dont_write_bytecode = True  # leave no __pycache__ in tools/
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import rubsim_mcap  # noqa: E402
 

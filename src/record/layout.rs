@@ -22,7 +22,8 @@ pub mod key {
     pub const ROLE: &str = "role";
     /// Signal name, or spool name for tach and speed channels.
     pub const NAME: &str = "name";
-    /// Unit of the channel's values (`m/s^2`, `N`, `s`, `rpm`, `1`).
+    /// Unit of the channel's values (`m/s^2`, `N`, `s`, `rpm`, `1`; for rub
+    /// events `s, N, m`: times, force, penetration).
     pub const UNIT: &str = "unit";
     /// Rate of the channel's samples in Hz (absent for tach and events).
     pub const SAMPLE_RATE_HZ: &str = "sample_rate_hz";

@@ -1,6 +1,8 @@
 //! Protobuf messages of the recording, as prost structs. Their descriptors,
 //! which the file embeds as schemas, are built from the same names and tags
-//! in `schema.rs`.
+//! in `schema.rs`. proto3 omits zero-valued scalars, so a -0.0 in a
+//! single-value field (preview sample, pulse time) reads back as +0.0;
+//! packed sample blocks keep every bit.
 
 use prost::Name;
 

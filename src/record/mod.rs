@@ -18,8 +18,15 @@
 //! Channel metadata ([`layout::key`]): `role`, `name`, `unit`,
 //! `sample_rate_hz`, `count`, `block_samples`, previews' `source_topic` and
 //! `filter`, sensor metadata as `sensor.<key>`. Metadata records:
-//! `rubsim.label`, `rubsim.parameters`, `rubsim.format`; attachment
-//! `scenario.json` (application/json).
+//! `rubsim.label`, `rubsim.parameters`, `rubsim.format` (format version,
+//! start time, block duration, preview rate, rubsim version); attachment
+//! `scenario.json` (application/json). Block and preview sizes are
+//! [`WriteOptions`].
+//!
+//! In Foxglove or Lichtblick, plot `/accel/<name>/preview.value` against
+//! time, `/rub/state.duty` (contact fraction per block) and
+//! `/speed/<spool>.rpm`; the full-rate blocks suit the Plot panel's
+//! array-index mode and data loaders. Python: `tools/rubsim_mcap.py`.
 
 mod atomic;
 mod error;

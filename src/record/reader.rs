@@ -48,6 +48,7 @@ pub fn read(path: &Path) -> Result<Recording, RecordError> {
         let sink = add_channel(path, &mut rec, &info, channel)?;
         sinks.insert(channel.id, (sink, info.count));
     }
+    // A written rate is > 0 (validated), so 0 Hz means "no rub_state channel".
     if rec.rub_state.sample_rate_hz == 0.0 {
         return Err(format_error(path, "no rub_state channel".into()));
     }
