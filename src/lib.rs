@@ -10,6 +10,7 @@ pub mod input;
 pub mod modal;
 pub mod model;
 pub mod plot;
+pub mod record;
 pub mod rub;
 pub mod sensor;
 pub mod sim;
