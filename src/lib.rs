@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod cli;
+pub mod dataset;
 pub mod fe;
 pub mod features;
 pub mod input;

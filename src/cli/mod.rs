@@ -3,6 +3,7 @@
 mod bench;
 mod campbell;
 mod modes;
+mod record;
 mod simulate;
 
 use std::path::{Path, PathBuf};
@@ -30,6 +31,10 @@ enum Command {
     Campbell(campbell::Args),
     /// Simulate one scenario: plots and a JSON summary of spectral peaks.
     Simulate(simulate::Args),
+    /// One draw of a dataset scenario as a labelled MCAP recording.
+    Record(record::RecordArgs),
+    /// Label, parameters, channels and strongest lines of a recording.
+    Inspect(record::InspectArgs),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
 }
@@ -41,6 +46,8 @@ impl Cli {
             Command::Modes(a) => modes::run(a),
             Command::Campbell(a) => campbell::run(a),
             Command::Simulate(a) => simulate::run(a),
+            Command::Record(a) => record::record(a),
+            Command::Inspect(a) => record::inspect(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -55,6 +55,24 @@ pub fn acquire(
     spec: &SensorSpec,
     seed: u64,
 ) -> Result<Acquired> {
+    let noise_seed: u64 = {
+        let mut rng = StdRng::seed_from_u64(seed);
+        draw_sensitivity_error(&mut rng, spec.sensitivity_tolerance);
+        rng.random()
+    };
+    acquire_seeded(clean, input_rate_hz, spec, seed, noise_seed)
+}
+
+/// [`acquire`] with the sensitivity draw and the noise from separate seeds:
+/// a dataset keeps one sensor (one sensitivity) per engine build while
+/// every recording gets its own noise.
+pub fn acquire_seeded(
+    clean: &[f64],
+    input_rate_hz: f64,
+    spec: &SensorSpec,
+    seed: u64,
+    noise_seed: u64,
+) -> Result<Acquired> {
     if clean.is_empty() {
         return Err(SensorError::EmptyInput);
     }
@@ -70,7 +88,6 @@ pub fn acquire(
 
     let mut rng = StdRng::seed_from_u64(seed);
     let sensitivity_error = draw_sensitivity_error(&mut rng, spec.sensitivity_tolerance);
-    let noise_seed: u64 = rng.random();
     let nominal = spec.sensitivity_v_per_m_s2;
     let actual = nominal * (1.0 + sensitivity_error);
 

@@ -24,7 +24,7 @@ pub mod realisation;
 pub mod spec;
 pub mod tach;
 
-pub use chain::{Acquired, acquire};
+pub use chain::{Acquired, acquire, acquire_seeded};
 pub use error::{Result, SensorError};
 pub use fir::{Decimator, lowpass_decimator};
 pub use rates::{STANDARD_OUTPUT_RATES_HZ, standard_output_rates};

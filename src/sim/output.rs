@@ -58,15 +58,7 @@ pub fn simulate(s: &Scenario) -> Result<Response, SimError> {
 /// Simulates in a given basis (e.g. the full one, to check the default).
 pub fn simulate_in(s: &Scenario, reduced: &ReducedSystem) -> Result<Response, SimError> {
     let rate = s.integration.output_rate_hz;
-    let grid = StepPlan::for_scenario(s, 0.0);
-    let decimator = lowpass_decimator(
-        rate * grid.oversampling as f64,
-        grid.oversampling,
-        PASSBAND * rate,
-        0.5 * rate,
-        ATTENUATION_DB,
-    )
-    .map_err(|e| SimError::Resampling(e.to_string()))?;
+    let decimator = output_decimator(rate, StepPlan::for_scenario(s, 0.0).oversampling)?;
     let pad_samples = decimator.edge_outputs() + 1;
     let raw = super::run_reduced(s, reduced, pad_samples as f64 / rate, false)?;
     let samples = (s.integration.duration * rate).round() as usize;
@@ -94,6 +86,18 @@ pub fn simulate_in(s: &Scenario, reduced: &ReducedSystem) -> Result<Response, Si
         events: raw.events,
         max_newton_iterations: raw.max_newton_iterations,
     })
+}
+
+/// The resampling filter from `oversampling × rate` down to `rate` (Hz).
+pub fn output_decimator(rate: f64, oversampling: usize) -> Result<Decimator, SimError> {
+    lowpass_decimator(
+        rate * oversampling as f64,
+        oversampling,
+        PASSBAND * rate,
+        0.5 * rate,
+        ATTENUATION_DB,
+    )
+    .map_err(|e| SimError::Resampling(e.to_string()))
 }
 
 fn raw_channels<'a>(

@@ -1,0 +1,12 @@
+//! Datasets: scenario files with drawn parameters, one draw per recording
+//! index, and the labelled recording of each draw.
+
+pub mod draw;
+pub mod param;
+pub mod recorder;
+pub mod scenario;
+pub mod seeds;
+
+pub use draw::{Class, Draw, draw};
+pub use recorder::{record, record_to, severity_grade};
+pub use scenario::DatasetScenario;

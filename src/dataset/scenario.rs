@@ -1,0 +1,354 @@
+//! A dataset scenario file: every parameter fixed or drawn, the class
+//! mixture, the sensors and the seed. One file describes a whole family of
+//! recordings; `draw` turns (file, index) into one concrete run.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::param::Param;
+use crate::input::{Checker, InputError, load_toml};
+use crate::model::Model;
+use crate::rub::DentProfile;
+use crate::sensor::{SensorSpec, TachSpec};
+
+/// The file as written. SI units unless a field name says otherwise.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetFile {
+    /// Name of the dataset family.
+    pub name: String,
+    /// Dataset seed: every draw derives from (seed, index).
+    pub seed: u64,
+    /// Model file relative to this file; absent: the built-in DRBC model.
+    #[serde(default)]
+    pub model: Option<PathBuf>,
+    /// Relative weights of the health classes.
+    pub classes: ClassWeights,
+    /// Recordings per engine build (a build shares every nuisance
+    /// parameter: speeds, unbalance, sensors; only the fault differs).
+    #[serde(default = "default_per_build")]
+    pub recordings_per_build: u64,
+    /// Operating point.
+    pub operating: OperatingDraw,
+    /// Unbalances.
+    pub unbalance: Vec<UnbalanceDraw>,
+    /// The rub, used by the rub classes.
+    pub rub: RubDraw,
+    /// Time grid.
+    #[serde(default)]
+    pub integration: IntegrationDraw,
+    /// Accelerometers.
+    pub sensors: Vec<SensorPlacement>,
+    /// Once-per-revolution tachometers (both spools).
+    pub tach: TachSpec,
+}
+
+fn default_per_build() -> u64 {
+    2
+}
+
+/// Class mixture (relative weights ≥ 0, not all 0).
+#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassWeights {
+    /// No contact.
+    pub healthy: f64,
+    /// One casing dent.
+    pub rub_single_point: f64,
+    /// Several dents.
+    pub rub_multi_point: f64,
+}
+
+/// Speeds.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct OperatingDraw {
+    /// Inner-spool speed Ω1 (rpm).
+    pub speed_rpm: Param,
+    /// Speed ratio κ = Ω2/Ω1.
+    pub ratio: Param,
+}
+
+/// An unbalance.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct UnbalanceDraw {
+    /// Disk name in the model.
+    pub disk: String,
+    /// Eccentricity e (m).
+    pub eccentricity: Param,
+    /// Phase at t = 0 (degrees).
+    pub phase_deg: Param,
+}
+
+/// The rub of the rub classes.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RubDraw {
+    /// Blade row in the model.
+    pub blade_row: String,
+    /// Number of blades N, if not the model's.
+    #[serde(default)]
+    pub blades: Option<usize>,
+    /// Casing node facing the blades (1-based).
+    pub casing_node: usize,
+    /// Nominal clearance D (m).
+    pub clearance: Param,
+    /// Rubbing stiffness kc (N/m^1.5).
+    pub stiffness: Param,
+    /// Restitution ce.
+    pub restitution: Param,
+    /// Friction μ.
+    pub friction: Param,
+    /// Dent centre angle (degrees).
+    pub dent_centre_deg: Param,
+    /// Dent half-width β (degrees).
+    pub dent_half_width_deg: Param,
+    /// Dent depth relative to the clearance, A/D (> 1 for contact at rest).
+    pub dent_depth_ratio: Param,
+    /// Number of dents of the multi-point class (rounded, ≥ 2).
+    pub multi_point_dents: Param,
+    /// Dent profile.
+    #[serde(default = "cosine")]
+    pub dent_profile: DentProfile,
+}
+
+fn cosine() -> DentProfile {
+    DentProfile::Cosine
+}
+
+/// Time grid (fixed values).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegrationDraw {
+    /// Discarded settling time (s).
+    pub settle: f64,
+    /// Recorded duration (s).
+    pub duration: f64,
+    /// Output sample rate (Hz), shared by every sensor.
+    pub output_rate_hz: f64,
+    /// Highest frequency the data must carry (Hz); the output rate must be
+    /// at least twice it.
+    pub bandwidth_hz: f64,
+    /// Internal steps per blade passage through the narrowest dent.
+    pub steps_per_dent: usize,
+}
+
+impl Default for IntegrationDraw {
+    fn default() -> Self {
+        IntegrationDraw {
+            settle: 1.0,
+            duration: 2.0,
+            output_rate_hz: 25600.0,
+            bandwidth_hz: 10000.0,
+            steps_per_dent: 64,
+        }
+    }
+}
+
+/// Where a sensor sits and what it measures.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Orientation {
+    /// Along x.
+    X,
+    /// Along y.
+    Y,
+    /// Radial at this angle from x towards y (degrees).
+    RadialDeg(f64),
+}
+
+/// One accelerometer.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorPlacement {
+    /// Channel name (letters, digits, `_`).
+    pub name: String,
+    /// Casing node (1-based).
+    pub node: usize,
+    /// Measuring direction.
+    pub orientation: Orientation,
+    /// The sensor chain.
+    pub chain: SensorSpec,
+}
+
+/// A checked dataset scenario with its model.
+#[derive(Debug, Clone)]
+pub struct DatasetScenario {
+    /// The file as read (recorded with every recording).
+    pub file: DatasetFile,
+    /// The model.
+    pub model: Model,
+    /// Where the file is (its name is recorded).
+    pub path: PathBuf,
+}
+
+impl DatasetScenario {
+    /// Reads and checks a dataset scenario file.
+    pub fn load(path: &Path) -> Result<DatasetScenario, InputError> {
+        let file: DatasetFile = load_toml(path)?;
+        let model = match &file.model {
+            Some(m) => Model::load(&path.parent().unwrap_or(Path::new(".")).join(m))?,
+            None => Model::from_toml(
+                crate::cli::DEFAULT_MODEL,
+                Path::new("scenarios/models/drbc.toml (built in)"),
+            )?,
+        };
+        check(&file, &model, path)?;
+        Ok(DatasetScenario {
+            file,
+            model,
+            path: path.to_path_buf(),
+        })
+    }
+}
+
+fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> {
+    let c = Checker::new(path);
+    let w = f.classes;
+    for (name, v) in [
+        ("healthy", w.healthy),
+        ("rub_single_point", w.rub_single_point),
+        ("rub_multi_point", w.rub_multi_point),
+    ] {
+        c.non_negative(&format!("classes.{name}"), v, "relative weight")?;
+    }
+    if w.healthy + w.rub_single_point + w.rub_multi_point <= 0.0 {
+        return Err(c.fail("classes", "all 0", "at least one weight > 0"));
+    }
+    if f.recordings_per_build == 0 {
+        return Err(c.fail("recordings_per_build", "0", "an integer ≥ 1"));
+    }
+    f.operating.speed_rpm.check(
+        &c,
+        "operating.speed_rpm",
+        f64::MIN_POSITIVE,
+        1e6,
+        "> 0 (rpm)",
+    )?;
+    f.operating
+        .ratio
+        .check(&c, "operating.ratio", f64::MIN_POSITIVE, 100.0, "κ > 0")?;
+    for (i, u) in f.unbalance.iter().enumerate() {
+        if !model.disks.iter().any(|d| d.name == u.disk) {
+            let names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
+            return Err(c.fail(
+                &format!("unbalance[{i}].disk"),
+                &format!("\"{}\"", u.disk),
+                &format!("one of the disks [{}]", names.join(", ")),
+            ));
+        }
+        u.eccentricity.check(
+            &c,
+            &format!("unbalance[{i}].eccentricity"),
+            0.0,
+            1.0,
+            "0 ≤ e ≤ 1 (m)",
+        )?;
+        u.phase_deg.check(
+            &c,
+            &format!("unbalance[{i}].phase_deg"),
+            -3600.0,
+            3600.0,
+            "a finite angle (degrees)",
+        )?;
+    }
+    let r = &f.rub;
+    if r.blades == Some(0) {
+        return Err(c.fail("rub.blades", "0", "an integer ≥ 1"));
+    }
+    r.clearance
+        .check(&c, "rub.clearance", f64::MIN_POSITIVE, 1.0, "> 0 (m)")?;
+    r.stiffness.check(
+        &c,
+        "rub.stiffness",
+        f64::MIN_POSITIVE,
+        1e12,
+        "0 < kc ≤ 1e12 (N/m^1.5)",
+    )?;
+    r.restitution
+        .check(&c, "rub.restitution", f64::MIN_POSITIVE, 1.0, "0 < ce ≤ 1")?;
+    r.friction
+        .check(&c, "rub.friction", 0.0, 2.0, "0 ≤ μ ≤ 2")?;
+    r.dent_centre_deg.check(
+        &c,
+        "rub.dent_centre_deg",
+        -3600.0,
+        3600.0,
+        "a finite angle (degrees)",
+    )?;
+    r.dent_half_width_deg.check(
+        &c,
+        "rub.dent_half_width_deg",
+        f64::MIN_POSITIVE,
+        180.0,
+        "0 < β ≤ 180 (degrees)",
+    )?;
+    r.dent_depth_ratio
+        .check(&c, "rub.dent_depth_ratio", 0.0, 100.0, "0 ≤ A/D ≤ 100")?;
+    r.multi_point_dents
+        .check(&c, "rub.multi_point_dents", 2.0, 16.0, "2 to 16 dents")?;
+    let g = &f.integration;
+    c.non_negative("integration.settle", g.settle, "s")?;
+    c.positive("integration.duration", g.duration, "s")?;
+    c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
+    c.positive("integration.bandwidth_hz", g.bandwidth_hz, "Hz")?;
+    if g.output_rate_hz < 2.0 * g.bandwidth_hz {
+        return Err(c.fail(
+            "integration.output_rate_hz",
+            &g.output_rate_hz.to_string(),
+            &format!(
+                "≥ 2 × integration.bandwidth_hz = {} Hz",
+                2.0 * g.bandwidth_hz
+            ),
+        ));
+    }
+    if g.steps_per_dent < 8 {
+        return Err(c.fail(
+            "integration.steps_per_dent",
+            &g.steps_per_dent.to_string(),
+            "an integer ≥ 8",
+        ));
+    }
+    if f.sensors.is_empty() {
+        return Err(c.fail("sensors", "[]", "at least one sensor"));
+    }
+    for (i, s) in f.sensors.iter().enumerate() {
+        if s.name.is_empty()
+            || !s
+                .name
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+        {
+            return Err(c.fail(
+                &format!("sensors[{i}].name"),
+                &format!("\"{}\"", s.name),
+                "letters, digits and _ only",
+            ));
+        }
+        if f.sensors[..i].iter().any(|o| o.name == s.name) {
+            return Err(c.fail(
+                &format!("sensors[{i}].name"),
+                &s.name,
+                "a name no other sensor has",
+            ));
+        }
+        let node = c.node(&format!("sensors[{i}].node"), s.node, model.node_count())?;
+        if model.component_of(node).spool.is_some() {
+            return Err(c.fail(
+                &format!("sensors[{i}].node"),
+                &s.node.to_string(),
+                "a node of a static component (the casing)",
+            ));
+        }
+        if s.chain.output_rate_hz != g.output_rate_hz {
+            return Err(c.fail(
+                &format!("sensors[{i}].chain.output_rate_hz"),
+                &s.chain.output_rate_hz.to_string(),
+                &format!("integration.output_rate_hz = {}", g.output_rate_hz),
+            ));
+        }
+    }
+    Ok(())
+}

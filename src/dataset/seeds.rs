@@ -1,0 +1,50 @@
+//! Independent random streams from one dataset seed: each stream is named
+//! by (what, which) and seeded by a SplitMix64 hash of the three, so a draw
+//! depends only on the dataset seed and the index, never on thread count or
+//! order of work.
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+
+/// The streams a recording draws from.
+#[derive(Debug, Clone, Copy)]
+pub enum Stream {
+    /// Nuisance of an engine build: speeds, unbalance.
+    Build,
+    /// Class of one recording.
+    Class,
+    /// Fault parameters of one recording.
+    Fault,
+    /// A sensor channel of a build (its sensitivity).
+    Sensor(u64),
+    /// The noise of a sensor channel in one recording.
+    Noise(u64),
+    /// A tachometer of a build.
+    Tach(u64),
+}
+
+/// SplitMix64 finaliser: a bijective 64-bit mix.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The 64-bit seed of `stream` for `which` (a build or a recording index).
+pub fn seed(dataset_seed: u64, stream: Stream, which: u64) -> u64 {
+    let tag = match stream {
+        Stream::Build => 1,
+        Stream::Class => 2,
+        Stream::Fault => 3,
+        Stream::Sensor(k) => 0x1000 + k,
+        Stream::Tach(k) => 0x2000 + k,
+        Stream::Noise(k) => 0x3000 + k,
+    };
+    mix(mix(mix(dataset_seed) ^ tag) ^ which)
+}
+
+/// A generator for `stream`.
+pub fn rng(dataset_seed: u64, stream: Stream, which: u64) -> StdRng {
+    StdRng::seed_from_u64(seed(dataset_seed, stream, which))
+}
