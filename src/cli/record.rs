@@ -92,22 +92,46 @@ pub fn inspect(a: InspectArgs) -> anyhow::Result<()> {
         )?;
     }
     writeln!(t, "  rub events: {}", rec.rub_events.len())?;
+    let impact = impact_frequency_hz(&rec.parameters);
     writeln!(t, "strongest lines (Hann window, amplitude in m/s^2):")?;
     for s in &rec.accel {
         let x: Vec<f64> = s.samples.iter().map(|v| f64::from(*v)).collect();
         let spectrum = Spectrum::new(&x, s.sample_rate_hz, Window::Hann)?;
-        let lines = strongest_lines(
-            &spectrum,
-            s.sample_rate_hz,
-            1.0,
-            a.max_freq.min(0.5 * s.sample_rate_hz),
-            a.peaks,
-        )?;
+        let top = a.max_freq.min(0.5 * s.sample_rate_hz);
+        let lines = strongest_lines(&spectrum, s.sample_rate_hz, 1.0, top, a.peaks)?;
         let list: Vec<String> = lines
             .iter()
             .map(|l| format!("{:.2} Hz {:.3e}", l.frequency_hz, l.amplitude))
             .collect();
         writeln!(t, "  {}: {}", s.name, list.join(", "))?;
+        if let Some(f) = impact {
+            let line = strongest_lines(&spectrum, s.sample_rate_hz, f - 2.0, f + 2.0, 1)?;
+            if let Some(l) = line.first() {
+                let above = 20.0 * (l.amplitude / median_amplitude(&spectrum, f, 20.0)).log10();
+                writeln!(
+                    t,
+                    "    impact frequency N·f1 = {f:.2} Hz: line at {:.2} Hz, {:.3e} m/s^2, {above:+.1} dB re the median within ±20 Hz",
+                    l.frequency_hz, l.amplitude
+                )?;
+            }
+        }
     }
     emit(&t)
+}
+
+/// N·f1 (Hz) from a recording's parameters.
+fn impact_frequency_hz(p: &std::collections::BTreeMap<String, String>) -> Option<f64> {
+    let get = |k: &str| p.get(k).and_then(|v| v.parse::<f64>().ok());
+    Some(get("rub.blades")? * get("operating.speed_rpm")? / 60.0).filter(|f| *f > 0.0)
+}
+
+/// Median bin amplitude within ±half Hz of f: the local floor.
+fn median_amplitude(s: &Spectrum, f: f64, half: f64) -> f64 {
+    let df = s.resolution_hz();
+    let a = s.amplitudes();
+    let lo = ((f - half) / df).floor().max(0.0) as usize;
+    let hi = (((f + half) / df).ceil() as usize).min(a.len() - 1);
+    let mut v = a[lo..=hi].to_vec();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
 }

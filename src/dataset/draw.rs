@@ -170,8 +170,18 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
             .map(|beta| 2.0 * beta / scenario.spin / g.steps_per_dent as f64);
         scenario.integration.time_step = dent_step.map(|s| s.min(0.25 / g.output_rate_hz));
     }
-    let blades = scenario.rub.as_ref().map_or(0, |rb| rb.blades);
-    params.insert("rub.blades".into(), blades.to_string());
+    // The blade count is recorded for every class: a healthy engine has
+    // its blades too, and features need N to look for N·f1.
+    let model_blades = d
+        .model
+        .blade_rows
+        .iter()
+        .find(|b| b.name == r.blade_row)
+        .map_or(0, |b| b.count);
+    params.insert(
+        "rub.blades".into(),
+        r.blades.unwrap_or(model_blades).to_string(),
+    );
     Ok(Draw {
         index,
         build,

@@ -255,6 +255,22 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         )?;
     }
     let r = &f.rub;
+    if !model.blade_rows.iter().any(|b| b.name == r.blade_row) {
+        let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
+        return Err(c.fail(
+            "rub.blade_row",
+            &format!("\"{}\"", r.blade_row),
+            &format!("one of the blade rows [{}]", names.join(", ")),
+        ));
+    }
+    let casing = c.node("rub.casing_node", r.casing_node, model.node_count())?;
+    if model.component_of(casing).spool.is_some() {
+        return Err(c.fail(
+            "rub.casing_node",
+            &r.casing_node.to_string(),
+            "a node of a static (non-rotating) component",
+        ));
+    }
     if r.blades == Some(0) {
         return Err(c.fail("rub.blades", "0", "an integer ≥ 1"));
     }
@@ -342,6 +358,14 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
                 "a node of a static component (the casing)",
             ));
         }
+        // Draws run at ≥ 4 internal steps per output sample (see `draw`).
+        s.chain.validate(4.0 * g.output_rate_hz).map_err(|e| {
+            c.fail(
+                &format!("sensors[{i}].chain"),
+                "rejected by the sensor chain",
+                &e.to_string(),
+            )
+        })?;
         if s.chain.output_rate_hz != g.output_rate_hz {
             return Err(c.fail(
                 &format!("sensors[{i}].chain.output_rate_hz"),

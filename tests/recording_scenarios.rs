@@ -1,0 +1,287 @@
+//! Issue 4: recordings drawn from dataset scenarios — round trip,
+//! independent readers, determinism, tachometers, `inspect`, and a corpus
+//! of bad scenarios.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use rubsim::dataset::{DatasetScenario, record, record_to};
+use rubsim::record;
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rubsim-rec-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn rubsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rubsim"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// `scenarios/default.toml` with edits, shortened for tests, in `dir`.
+fn scenario(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string("scenarios/default.toml").unwrap();
+    for (old, new) in edits {
+        assert!(text.contains(old), "{old}");
+        text = text.replace(old, new);
+    }
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+const SHORT: [(&str, &str); 2] = [
+    ("settle = 1.0", "settle = 0.2"),
+    ("duration = 2.0", "duration = 0.5"),
+];
+
+fn class_only(class: &str) -> String {
+    let w = |c: &str| if c == class { "1.0" } else { "0.0" };
+    format!(
+        "healthy = {}\nrub_single_point = {}\nrub_multi_point = {}",
+        w("healthy"),
+        w("rub_single_point"),
+        w("rub_multi_point")
+    )
+}
+
+const WEIGHTS: &str = "healthy = 0.5\nrub_single_point = 0.3\nrub_multi_point = 0.2";
+
+#[test]
+fn recordings_round_trip_and_pass_the_independent_readers() {
+    let dir = tmp("readers");
+    let mut files = Vec::new();
+    for class in ["healthy", "rub_single_point", "rub_multi_point"] {
+        let weights = class_only(class);
+        let path = scenario(&dir, class, &[SHORT[0], SHORT[1], (WEIGHTS, &weights)]);
+        let s = DatasetScenario::load(&path).unwrap();
+        let out = dir.join(format!("{class}.mcap"));
+        let rec = record_to(&s, 3, &out).unwrap();
+        assert_eq!(rec.label["class"], class);
+        // Round trip, bit-exact for floats.
+        let back = record::read(&out).unwrap();
+        assert_eq!(back, rec, "{class}: read back differs");
+        for (a, b) in rec.accel.iter().zip(&back.accel) {
+            assert!(
+                a.samples
+                    .iter()
+                    .zip(&b.samples)
+                    .all(|(x, y)| x.to_bits() == y.to_bits())
+            );
+        }
+        // One tach pulse per completed revolution of each spool.
+        for (tach, speed) in rec.tach.iter().zip(&rec.speeds) {
+            let revolutions = (speed.rpm[0] / 60.0 * 0.5).floor() as usize;
+            assert_eq!(
+                tach.pulse_times_s.len(),
+                revolutions,
+                "{class} {}",
+                tach.spool
+            );
+        }
+        if class != "healthy" {
+            assert!(!rec.rub_events.is_empty() && rec.label["severity_grade"] != "0");
+        }
+        files.push(out);
+    }
+    let python = std::env::var_os("RUBSIM_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
+    assert!(
+        python.exists(),
+        "no Python environment: run `tools/python_env.sh .venv`"
+    );
+    let run = Command::new(&python)
+        .arg("tools/validate_mcap.py")
+        .args(&files)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    println!("{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    assert!(run.status.success() && stdout.contains("3 passed, 0 failed"));
+}
+
+#[test]
+fn the_same_draw_gives_byte_identical_files() {
+    let dir = tmp("determinism");
+    let path = scenario(&dir, "s", &SHORT);
+    let s = DatasetScenario::load(&path).unwrap();
+    for index in [0, 5] {
+        let (a, b) = (
+            dir.join(format!("a{index}.mcap")),
+            dir.join(format!("b{index}.mcap")),
+        );
+        record_to(&s, index, &a).unwrap();
+        record_to(&s, index, &b).unwrap();
+        assert_eq!(
+            std::fs::read(&a).unwrap(),
+            std::fs::read(&b).unwrap(),
+            "index {index}"
+        );
+    }
+    // A build's recordings share the nuisance but not the noise.
+    let (r0, r1) = (record(&s, 0).unwrap(), record(&s, 1).unwrap());
+    assert_eq!(r0.label["build"], r1.label["build"]);
+    assert_eq!(
+        r0.parameters["operating.speed_rpm"],
+        r1.parameters["operating.speed_rpm"]
+    );
+    assert_ne!(r0.accel[0].samples, r1.accel[0].samples);
+}
+
+#[test]
+fn inspect_shows_the_impact_line_of_the_papers_case() {
+    let dir = tmp("inspect");
+    let weights = class_only("rub_single_point");
+    let path = scenario(
+        &dir,
+        "fig10",
+        &[
+            (
+                "speed_rpm = { uniform = [2100.0, 2700.0] }",
+                "speed_rpm = 2400.0",
+            ),
+            ("ratio = { uniform = [1.1, 1.7] }", "ratio = 1.6"),
+            (
+                "clearance = { uniform = [6.0e-3, 9.0e-3] }",
+                "clearance = 7.5e-3",
+            ),
+            (
+                "stiffness = { log_uniform = [5.0e6, 1.0e8] }",
+                "stiffness = 4.0e7",
+            ),
+            (
+                "dent_centre_deg = { uniform = [0.0, 360.0] }",
+                "dent_centre_deg = 90.0",
+            ),
+            (
+                "dent_half_width_deg = { uniform = [4.0, 8.0] }",
+                "dent_half_width_deg = 5.0",
+            ),
+            (
+                "dent_depth_ratio = { uniform = [1.05, 1.35] }",
+                "dent_depth_ratio = 1.3333333",
+            ),
+            (WEIGHTS, &weights),
+        ],
+    );
+    let out = dir.join("fig10.mcap");
+    let rec = rubsim(&[
+        "record",
+        path.to_str().unwrap(),
+        "--index",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        rec.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rec.stderr)
+    );
+    let run = rubsim(&["inspect", out.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&run.stdout);
+    println!("{text}");
+    assert!(run.status.success());
+    let line = text
+        .lines()
+        .find(|l| l.contains("impact frequency N·f1 = 240.00 Hz"))
+        .expect("impact line listed");
+    let at: f64 = line
+        .split("line at ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((at - 240.0).abs() <= 0.5, "line at {at} Hz");
+    assert!(text.contains("class = rub_single_point"));
+}
+
+#[test]
+fn bad_scenarios_are_refused_and_write_nothing() {
+    let dir = tmp("bad");
+    let mut files: Vec<_> = std::fs::read_dir("tests/bad_scenarios")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 15);
+    for file in &files {
+        let out = dir.join("out.mcap");
+        let run = rubsim(&[
+            "record",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{}: {stderr}", file.display());
+        assert!(!stderr.contains("panicked"), "{stderr}");
+        assert!(
+            stderr.contains(file.to_str().unwrap()),
+            "file not named: {stderr}"
+        );
+        for e in std::fs::read_to_string(file)
+            .unwrap()
+            .lines()
+            .filter_map(|l| l.strip_prefix("# expect: "))
+        {
+            assert!(
+                stderr.contains(e),
+                "{}: lacks `{e}`: {stderr}",
+                file.display()
+            );
+        }
+        assert!(!out.exists(), "{}: wrote a file", file.display());
+    }
+}
+
+#[test]
+fn unwritable_outputs_are_errors_and_keep_what_exists() {
+    let dir = tmp("unwritable");
+    let path = scenario(&dir, "s", &SHORT);
+    let missing = dir.join("no/such/dir/x.mcap");
+    let run = rubsim(&[
+        "record",
+        path.to_str().unwrap(),
+        "--out",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("does not exist"));
+    // A directory in the way of the output file: refused, and left intact.
+    let blocker = dir.join("taken.mcap");
+    std::fs::create_dir_all(blocker.join("keep")).unwrap();
+    let run = rubsim(&[
+        "record",
+        path.to_str().unwrap(),
+        "--out",
+        blocker.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    assert!(blocker.join("keep").is_dir());
+    let partial: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .ends_with(".tmp")
+        })
+        .collect();
+    assert!(partial.is_empty(), "temporary files left");
+}
