@@ -63,6 +63,8 @@ pub struct Draw {
     pub noise_seeds: Vec<u64>,
     /// Seed of the inner and outer tachometers, per build.
     pub tach_seeds: [u64; 2],
+    /// The sensor chains, with drawn noise densities applied.
+    pub chains: Vec<crate::sensor::SensorSpec>,
 }
 
 /// Draws recording `index` of a dataset scenario.
@@ -93,6 +95,25 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
         })
         .collect();
 
+    let chains = f
+        .sensors
+        .iter()
+        .map(|s| {
+            let mut chain = s.chain.clone();
+            if let Some(density) = &s.noise_density_ug_per_rthz {
+                let v = put(
+                    &format!("sensor.{}.noise_density_ug_per_rthz", s.name),
+                    density.draw(&mut b),
+                );
+                chain.noise = Some(crate::sensor::NoiseSpec {
+                    density_ug_per_rthz: Some(v),
+                    snr_db: None,
+                    ..chain.noise.unwrap_or_default()
+                });
+            }
+            chain
+        })
+        .collect();
     let class = draw_class(f, index);
     let mut fault = rng(f.seed, Stream::Fault, index);
     let r = &f.rub;
@@ -195,6 +216,7 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
             .map(|k| seed(f.seed, Stream::Noise(k), index))
             .collect(),
         tach_seeds: [0, 1].map(|k| seed(f.seed, Stream::Tach(k), build)),
+        chains,
     })
 }
 

@@ -62,20 +62,15 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
                     .collect()
             }
         };
-        let acq = acquire_seeded(
-            &clean,
-            fs_in,
-            &placement.chain,
-            dr.sensor_seeds[k],
-            dr.noise_seeds[k],
-        )?;
+        let chain = &dr.chains[k];
+        let acq = acquire_seeded(&clean, fs_in, chain, dr.sensor_seeds[k], dr.noise_seeds[k])?;
         let mut metadata = BTreeMap::new();
         metadata.insert("node".into(), placement.node.to_string());
         metadata.insert(
             "orientation".into(),
             serde_json::to_string(&placement.orientation)?,
         );
-        metadata.insert("chain".into(), serde_json::to_string(&placement.chain)?);
+        metadata.insert("chain".into(), serde_json::to_string(chain)?);
         metadata.insert(
             "realisation".into(),
             serde_json::to_string(&acq.realisation)?,

@@ -171,6 +171,10 @@ pub struct SensorPlacement {
     pub orientation: Orientation,
     /// The sensor chain.
     pub chain: SensorSpec,
+    /// Noise density drawn per engine build (µg/√Hz), replacing the
+    /// chain's white density; absent: the chain's own noise.
+    #[serde(default)]
+    pub noise_density_ug_per_rthz: Option<Param>,
 }
 
 /// A checked dataset scenario with its model.
@@ -366,6 +370,15 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
                 &e.to_string(),
             )
         })?;
+        if let Some(density) = &s.noise_density_ug_per_rthz {
+            density.check(
+                &c,
+                &format!("sensors[{i}].noise_density_ug_per_rthz"),
+                0.0,
+                1e6,
+                "≥ 0 (µg/√Hz)",
+            )?;
+        }
         if s.chain.output_rate_hz != g.output_rate_hz {
             return Err(c.fail(
                 &format!("sensors[{i}].chain.output_rate_hz"),

@@ -66,7 +66,7 @@ pub struct HighPassSpec {
 
 /// Input-referred noise and interference. The white level is set by exactly
 /// one of `density_ug_per_rthz` and `snr_db`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseSpec {
     /// One-sided white density, µg/√Hz (1 g = 9.80665 m/s²), ≥ 0, referred to
