@@ -192,13 +192,7 @@ impl DatasetScenario {
     /// Reads and checks a dataset scenario file.
     pub fn load(path: &Path) -> Result<DatasetScenario, InputError> {
         let file: DatasetFile = load_toml(path)?;
-        let model = match &file.model {
-            Some(m) => Model::load(&path.parent().unwrap_or(Path::new(".")).join(m))?,
-            None => Model::from_toml(
-                crate::cli::DEFAULT_MODEL,
-                Path::new("scenarios/models/drbc.toml (built in)"),
-            )?,
-        };
+        let model = Model::for_scenario(path, file.model.as_deref())?;
         check(&file, &model, path)?;
         Ok(DatasetScenario {
             file,

@@ -130,6 +130,18 @@ impl Model {
         validate::check(&spec, path)
     }
 
+    /// The model a scenario file names (`model`, relative to the scenario
+    /// file), or the built-in DRBC model when it names none.
+    pub fn for_scenario(scenario: &Path, model: Option<&Path>) -> Result<Model, ModelError> {
+        match model {
+            Some(m) => Model::load(&scenario.parent().unwrap_or(Path::new(".")).join(m)),
+            None => Model::from_toml(
+                crate::cli::DEFAULT_MODEL,
+                Path::new("scenarios/models/drbc.toml (built in)"),
+            ),
+        }
+    }
+
     /// Number of nodes.
     pub fn node_count(&self) -> usize {
         self.node_z.len()

@@ -357,6 +357,42 @@ impl<'a> Integrator<'a> {
         }
     }
 
+    /// Total rub force of every blade at time t (s) for relative
+    /// displacement d (m) and velocity ḋ (m/s), with its total derivative
+    /// dF/dd = ∂F/∂d + a1 ∂F/∂ḋ (the Newmark ḋ(d)) in `d_force_d_disp`;
+    /// each blade's evaluation is staged in the tracker.
+    fn contact_force(
+        &self,
+        rub: &Rub,
+        tracker: &mut ContactTracker,
+        t: f64,
+        d: [f64; 2],
+        dv: [f64; 2],
+    ) -> BladeForce {
+        let (a1, spin) = (self.newmark.a1, self.scenario.spin);
+        let mut total = BladeForce::default();
+        for blade in 0..rub.blades {
+            let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
+            let bf = rub.law.blade_force(
+                &rub.clearance,
+                angle,
+                spin,
+                d,
+                dv,
+                tracker.onset_rate(blade),
+            );
+            tracker.stage(blade, bf);
+            for i in 0..2 {
+                total.force[i] += bf.force[i];
+                for j in 0..2 {
+                    total.d_force_d_disp[i][j] +=
+                        bf.d_force_d_disp[i][j] + a1 * bf.d_force_d_vel[i][j];
+                }
+            }
+        }
+        total
+    }
+
     /// Newton on d = d_lin + H F(d, ḋ(d)); returns d, F and the iterations.
     #[allow(clippy::too_many_arguments)]
     fn solve_contact(
@@ -371,36 +407,16 @@ impl<'a> Integrator<'a> {
     ) -> Result<([f64; 2], [f64; 2], usize), SimError> {
         let nm = self.newmark;
         let h = op.compliance;
-        let spin = self.scenario.spin;
         let mut d = d_lin;
+        let rate = |d: [f64; 2]| [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
         for iter in 1..=MAX_NEWTON {
-            let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
-            let mut total = BladeForce::default();
-            for blade in 0..rub.blades {
-                let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
-                let bf = rub.law.blade_force(
-                    &rub.clearance,
-                    angle,
-                    spin,
-                    d,
-                    dv,
-                    tracker.onset_rate(blade),
-                );
-                tracker.stage(blade, bf);
-                for i in 0..2 {
-                    total.force[i] += bf.force[i];
-                    for j in 0..2 {
-                        total.d_force_d_disp[i][j] +=
-                            bf.d_force_d_disp[i][j] + nm.a1 * bf.d_force_d_vel[i][j];
-                    }
-                }
-            }
-            let g = [0, 1]
-                .map(|i| d[i] - d_lin[i] - h[i][0] * total.force[0] - h[i][1] * total.force[1]);
+            let total = self.contact_force(rub, tracker, t, d, rate(d));
             if total.force == [0.0; 2] {
                 return Ok((d, total.force, iter));
             }
-            // J = I − H ∂F/∂d (total derivative through ḋ(d)).
+            let g = [0, 1]
+                .map(|i| d[i] - d_lin[i] - h[i][0] * total.force[0] - h[i][1] * total.force[1]);
+            // J = I − H dF/dd (total derivative through ḋ(d)).
             let hj = |i: usize, j: usize| {
                 h[i][0] * total.d_force_d_disp[0][j] + h[i][1] * total.d_force_d_disp[1][j]
             };
@@ -415,22 +431,7 @@ impl<'a> Integrator<'a> {
                 return Err(self.blow_up(t, "singular contact Jacobian".into()));
             }
             if step[0].hypot(step[1]) < NEWTON_TOL + 1e-9 * d[0].hypot(d[1]) {
-                let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
-                let mut force = [0.0; 2];
-                for blade in 0..rub.blades {
-                    let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
-                    let bf = rub.law.blade_force(
-                        &rub.clearance,
-                        angle,
-                        spin,
-                        d,
-                        dv,
-                        tracker.onset_rate(blade),
-                    );
-                    tracker.stage(blade, bf);
-                    force[0] += bf.force[0];
-                    force[1] += bf.force[1];
-                }
+                let force = self.contact_force(rub, tracker, t, d, rate(d)).force;
                 return Ok((d, force, iter));
             }
         }

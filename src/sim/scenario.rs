@@ -287,13 +287,7 @@ impl Scenario {
     /// Reads and checks a scenario file; its model path is relative to it.
     pub fn load(path: &Path) -> Result<Scenario, InputError> {
         let file: ScenarioFile = load_toml(path)?;
-        let model = match &file.model {
-            Some(m) => Model::load(&path.parent().unwrap_or(Path::new(".")).join(m))?,
-            None => Model::from_toml(
-                crate::cli::DEFAULT_MODEL,
-                Path::new("scenarios/models/drbc.toml (built in)"),
-            )?,
-        };
+        let model = Model::for_scenario(path, file.model.as_deref())?;
         Self::check(file, model, path)
     }
 
