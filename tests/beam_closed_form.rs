@@ -5,8 +5,8 @@
 
 mod common;
 
-use common::{E, NU, RHO, rel, undamped_hz, uniform_beam};
-use rubsim::fe::beam::BeamSection;
+use common::{E, NU, RHO, euler_bernoulli_beam, rel, undamped_hz, uniform_beam};
+use rubsim::fe::beam::{BeamEffects, BeamSection};
 use std::f64::consts::PI;
 
 const ELEMENTS: usize = 40;
@@ -42,6 +42,7 @@ fn section() -> Section {
         youngs_modulus: E,
         shear_modulus: E / (2.0 * (1.0 + NU)),
         density: RHO,
+        effects: BeamEffects::TIMOSHENKO,
     };
     Section {
         area: s.area(),
@@ -156,15 +157,22 @@ fn det4(m: [[f64; 4]; 4]) -> f64 {
         .sum()
 }
 
-/// Bending frequencies: skip `rigid` zero modes, take one of each plane pair.
-fn bending(hz: &[f64], rigid: usize) -> Vec<f64> {
+/// Bending frequencies: skip `rigid` zero modes, take one of each plane
+/// pair, whose two members agree within `pair_tol` (equal in exact
+/// arithmetic: the planes are mirror images).
+fn bending_within(hz: &[f64], rigid: usize, pair_tol: f64) -> Vec<f64> {
     (0..4)
         .map(|k| {
             let (a, b) = (hz[rigid + 2 * k], hz[rigid + 2 * k + 1]);
-            assert!(rel(a, b).abs() < 1e-9, "plane pair {a} / {b} Hz");
+            assert!(rel(a, b).abs() < pair_tol, "plane pair {a} / {b} Hz");
             a
         })
         .collect()
+}
+
+/// [`bending_within`] for Timoshenko beams: pairs equal to 1e-9.
+fn bending(hz: &[f64], rigid: usize) -> Vec<f64> {
+    bending_within(hz, rigid, 1e-9)
 }
 
 #[test]
@@ -216,6 +224,34 @@ fn slender_beams_match_euler_bernoulli_and_timoshenko() {
 }
 
 #[test]
+fn the_euler_bernoulli_element_matches_euler_bernoulli_at_l_over_d_50() {
+    // The element with shear deformation and rotary inertia switched off is
+    // the Euler–Bernoulli beam: the first four frequencies within 0.5 %
+    // (Hermite cubics with 40 elements are within ~0.01 %).
+    let l = 50.0 * DIAMETER;
+    // Without rotary inertia the rotational masses are only the small
+    // translational-coupling terms, so M is worse conditioned: pairs agree
+    // to ~2e-9 instead of 1e-11.
+    let eb = |extra: &str| undamped_hz(&euler_bernoulli_beam(l, DIAMETER, ELEMENTS, extra));
+    let free = bending_within(&eb(""), 4, 1e-8);
+    let pinned = bending_within(&eb(&pinned_supports(l)), 0, 1e-8);
+    for k in 0..4 {
+        let (eb_free, eb_pinned) = (
+            euler_bernoulli_hz(FREE_FREE_BETA_L[k], l),
+            euler_bernoulli_hz((k + 1) as f64 * PI, l),
+        );
+        println!(
+            "mode {}: free {:+.4} %, pinned {:+.4} % against Euler–Bernoulli",
+            k + 1,
+            100.0 * rel(free[k], eb_free),
+            100.0 * rel(pinned[k], eb_pinned)
+        );
+        assert!(rel(free[k], eb_free).abs() < 5e-3);
+        assert!(rel(pinned[k], eb_pinned).abs() < 5e-3);
+    }
+}
+
+#[test]
 fn stubby_beams_match_timoshenko_closed_form() {
     // L/D = 5: shear and rotary inertia lower the frequencies by 10–40 %
     // against Euler–Bernoulli; the element must follow Timoshenko within 1 %.
@@ -256,6 +292,7 @@ fn element_matrices_have_the_right_symmetry() {
         youngs_modulus: E,
         shear_modulus: E / (2.0 * (1.0 + NU)),
         density: RHO,
+        effects: BeamEffects::TIMOSHENKO,
     };
     let (k, m, g) = (e.stiffness(), e.mass_matrix(), e.gyroscopic());
     let scale = |a: &nalgebra::SMatrix<f64, 8, 8>| a.abs().max();

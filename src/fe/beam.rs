@@ -32,6 +32,26 @@ pub struct BeamSection {
     pub shear_modulus: f64,
     /// Density ρ (kg/m³).
     pub density: f64,
+    /// Which effects beyond Euler–Bernoulli bending the element carries.
+    pub effects: BeamEffects,
+}
+
+/// The Timoshenko effects of an element; both off is the Euler–Bernoulli
+/// beam (the polar inertia of the gyroscopic matrix is kept either way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BeamEffects {
+    /// Shear deformation (Φ ≠ 0).
+    pub shear_deformation: bool,
+    /// Rotary inertia of the cross-sections (M_R).
+    pub rotary_inertia: bool,
+}
+
+impl BeamEffects {
+    /// The full Timoshenko beam.
+    pub const TIMOSHENKO: BeamEffects = BeamEffects {
+        shear_deformation: true,
+        rotary_inertia: true,
+    };
 }
 
 impl BeamSection {
@@ -54,8 +74,12 @@ impl BeamSection {
         1.0 / ((10.0 / 9.0) * (1.0 + 1.6 * d_o * d_i / (d_o * d_o + d_i * d_i)))
     }
 
-    /// Shear deformation parameter Φ = 12 E I / (G A_s l²) (dimensionless).
+    /// Shear deformation parameter Φ = 12 E I / (G A_s l²) (dimensionless);
+    /// 0 without shear deformation.
     pub fn shear_parameter(&self) -> f64 {
+        if !self.effects.shear_deformation {
+            return 0.0;
+        }
         let a_s = self.shear_coefficient() * self.area();
         12.0 * self.youngs_modulus * self.second_moment()
             / (self.shear_modulus * a_s * self.length * self.length)
@@ -82,9 +106,14 @@ impl BeamSection {
         both_planes(&plane)
     }
 
-    /// Consistent mass matrix M = M_T + M_R (kg, kg·m, kg·m²).
+    /// Consistent mass matrix M = M_T + M_R (kg, kg·m, kg·m²); M_T alone
+    /// without rotary inertia.
     pub fn mass_matrix(&self) -> Mat8 {
-        both_planes(&(self.translational_mass() + self.rotary_inertia()))
+        if self.effects.rotary_inertia {
+            both_planes(&(self.translational_mass() + self.rotary_inertia()))
+        } else {
+            both_planes(&self.translational_mass())
+        }
     }
 
     /// Gyroscopic matrix G (kg·m²) for spin about +z, entering the equations
@@ -173,6 +202,7 @@ mod tests {
             youngs_modulus: 2.0e11,
             shear_modulus: 2.0e11 / 2.6,
             density: 7800.0,
+            effects: BeamEffects::TIMOSHENKO,
         }
     }
 

@@ -76,6 +76,17 @@ pub struct ComponentSpec {
     pub axial_start: f64,
     /// Sections from the first node on; each is split into equal elements.
     pub sections: Vec<SectionSpec>,
+    /// Shear deformation in the beam elements (default true; false with
+    /// `rotary_inertia = false` gives Euler–Bernoulli beams).
+    #[serde(default = "yes")]
+    pub shear_deformation: bool,
+    /// Rotary inertia of the cross-sections (default true).
+    #[serde(default = "yes")]
+    pub rotary_inertia: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// A run of identical beam elements.

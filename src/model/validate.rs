@@ -5,7 +5,7 @@ use std::path::Path;
 
 use super::file::{ComponentKind, DampingSpec, MaterialSpec, ModelFile};
 use super::{BladeRow, Component, Model, ModelError, RigidMass, Spool, Support};
-use crate::fe::beam::BeamSection;
+use crate::fe::beam::{BeamEffects, BeamSection};
 use crate::input::Checker;
 
 /// Checks values and resolves names and node numbers.
@@ -60,6 +60,10 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
                     youngs_modulus: m.youngs_modulus,
                     shear_modulus: m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio)),
                     density: m.density,
+                    effects: BeamEffects {
+                        shear_deformation: comp.shear_deformation,
+                        rotary_inertia: comp.rotary_inertia,
+                    },
                 });
                 z += l;
                 node_z.push(z);

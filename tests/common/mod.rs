@@ -20,6 +20,27 @@ pub fn model(text: &str) -> Model {
 /// A uniform solid steel beam of `elements` elements, undamped, as a
 /// static (non-rotating) component, with the given extra TOML appended.
 pub fn uniform_beam(length: f64, diameter: f64, elements: usize, extra: &str) -> Model {
+    beam_with_effects(length, diameter, elements, "", extra)
+}
+
+/// The same beam as an Euler–Bernoulli beam: no shear, no rotary inertia.
+pub fn euler_bernoulli_beam(length: f64, diameter: f64, elements: usize, extra: &str) -> Model {
+    beam_with_effects(
+        length,
+        diameter,
+        elements,
+        "shear_deformation = false\nrotary_inertia = false",
+        extra,
+    )
+}
+
+fn beam_with_effects(
+    length: f64,
+    diameter: f64,
+    elements: usize,
+    effects: &str,
+    extra: &str,
+) -> Model {
     model(&format!(
         r#"
 name = "beam"
@@ -31,6 +52,7 @@ poisson_ratio = {NU}
 name = "beam"
 kind = "static"
 material = "steel"
+{effects}
 [[components.sections]]
 elements = {elements}
 length = {length}
