@@ -2,6 +2,7 @@
 
 mod bench;
 mod campbell;
+mod features;
 mod modes;
 mod record;
 mod simulate;
@@ -35,6 +36,8 @@ enum Command {
     Record(record::RecordArgs),
     /// Label, parameters, channels and strongest lines of a recording.
     Inspect(record::InspectArgs),
+    /// Feature table (CSV + column JSON) of a recording or a folder of them.
+    Features(features::Args),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
 }
@@ -48,6 +51,7 @@ impl Cli {
             Command::Simulate(a) => simulate::run(a),
             Command::Record(a) => record::record(a),
             Command::Inspect(a) => record::inspect(a),
+            Command::Features(a) => features::run(a),
             Command::Bench(a) => bench::run(a),
         }
     }

@@ -12,6 +12,8 @@
 //!   per-window frames.
 //! - [`extract()`]: all of them into a [`FeatureSet`]; [`table`]: CSV and
 //!   sidecar JSON; [`synthetic`]: known-truth test signals.
+//! - [`recording_rows`]: context and rows of one recording;
+//!   [`row_table`]: the keyed CSV of many recordings.
 
 pub mod bands;
 pub mod envelope;
@@ -24,6 +26,8 @@ pub mod impact;
 pub mod kurtogram;
 pub mod orders;
 pub mod peaks;
+pub mod recording_rows;
+pub mod row_table;
 pub mod spectrum;
 pub mod synthetic;
 pub mod table;

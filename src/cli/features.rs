@@ -1,0 +1,157 @@
+//! `rubsim features`: the feature table of one recording or a folder of
+//! them, rows in file-name, channel, window order, files in parallel.
+
+use std::fs::File;
+use std::io::{BufWriter, Write as _};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, bail};
+use rayon::prelude::*;
+
+use super::emit;
+use crate::features::recording_rows::{FeatureRow, Windowing, rows};
+use crate::features::row_table::{check_same_columns, write_columns_json, write_csv};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// A recording (.mcap) or a folder: every *.mcap in it, sorted by name.
+    input: PathBuf,
+    /// Output CSV; the column list goes beside it as NAME.columns.json.
+    #[arg(long)]
+    out: PathBuf,
+    /// One row per window of this length (s) instead of per record.
+    #[arg(long, value_name = "LEN_S")]
+    per_window: Option<f64>,
+    /// Window hop (s); default: the window length (no overlap).
+    #[arg(long, value_name = "HOP_S", requires = "per_window")]
+    hop: Option<f64>,
+    /// Worker threads; default: one per core.
+    #[arg(long)]
+    jobs: Option<usize>,
+}
+
+pub fn run(a: Args) -> anyhow::Result<()> {
+    let windowing = windowing(a.per_window, a.hop)?;
+    check_out(&a.out)?;
+    let files = inputs(&a.input)?;
+    let table = match a.jobs {
+        None => table(&files, windowing)?,
+        Some(0) => bail!("--jobs = 0: allowed: an integer ≥ 1"),
+        Some(j) => rayon::ThreadPoolBuilder::new()
+            .num_threads(j)
+            .build()?
+            .install(|| table(&files, windowing))?,
+    };
+    let sidecar = write(&a.out, &table)?;
+    emit(&format!(
+        "{} rows from {} files; wrote {} and {}\n",
+        table.len(),
+        files.len(),
+        a.out.display(),
+        sidecar.display()
+    ))
+}
+
+fn windowing(length: Option<f64>, hop: Option<f64>) -> anyhow::Result<Option<Windowing>> {
+    let Some(length_s) = length else {
+        return Ok(None);
+    };
+    let hop_s = hop.unwrap_or(length_s);
+    for (flag, v) in [("--per-window", length_s), ("--hop", hop_s)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{flag} = {v}: allowed: a finite time > 0 (s)");
+        }
+    }
+    Ok(Some(Windowing { length_s, hop_s }))
+}
+
+fn check_out(out: &Path) -> anyhow::Result<()> {
+    if out.extension().is_none_or(|e| e != "csv") {
+        bail!(
+            "--out {}: allowed: a file name ending in .csv",
+            out.display()
+        );
+    }
+    if let Some(dir) = out
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty() && !d.is_dir())
+    {
+        bail!(
+            "--out {}: folder {} does not exist",
+            out.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
+/// The recordings named by `input`: the file itself, or a folder's
+/// `*.mcap` files sorted by name.
+pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    if input.is_file() {
+        return Ok(vec![input.to_path_buf()]);
+    }
+    if !input.is_dir() {
+        bail!("{}: no such file or folder", input.display());
+    }
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(input).with_context(|| format!("{}", input.display()))? {
+        let path = entry
+            .with_context(|| format!("{}", input.display()))?
+            .path();
+        if path.is_file() && path.extension().is_some_and(|e| e == "mcap") {
+            files.push(path);
+        }
+    }
+    if files.is_empty() {
+        bail!("{}: folder holds no *.mcap file", input.display());
+    }
+    files.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
+    Ok(files)
+}
+
+/// Rows of every file in order, read and extracted in parallel on the
+/// current rayon pool; checked to share one column set.
+pub(super) fn table(
+    files: &[PathBuf],
+    windowing: Option<Windowing>,
+) -> anyhow::Result<Vec<FeatureRow>> {
+    let per_file: Vec<Vec<FeatureRow>> = files
+        .par_iter()
+        .map(|path| file_rows(path, windowing))
+        .collect::<anyhow::Result<_>>()?;
+    let table: Vec<FeatureRow> = per_file.into_iter().flatten().collect();
+    check_same_columns(&table).map_err(anyhow::Error::msg)?;
+    Ok(table)
+}
+
+fn file_rows(path: &Path, windowing: Option<Windowing>) -> anyhow::Result<Vec<FeatureRow>> {
+    let rec = crate::record::read(path)?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    rows(&name, &rec, windowing).with_context(|| format!("{}", path.display()))
+}
+
+/// Writes the sidecar, then the CSV, each whole or not at all; returns the
+/// sidecar's path.
+fn write(out: &Path, table: &[FeatureRow]) -> anyhow::Result<PathBuf> {
+    let sidecar = out.with_extension("columns.json");
+    write_file(&sidecar, |w| write_columns_json(w, &table[0].features))?;
+    write_file(out, |w| write_csv(w, table))?;
+    Ok(sidecar)
+}
+
+/// Writes `path` atomically through `body`.
+fn write_file(
+    path: &Path,
+    body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> anyhow::Result<()> {
+    crate::atomic::write_with(path, |tmp| {
+        let mut w = BufWriter::new(File::create(tmp)?);
+        body(&mut w).and_then(|()| w.flush())?;
+        Ok(())
+    })
+    .with_context(|| format!("{}: cannot write", path.display()))
+}

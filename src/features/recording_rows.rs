@@ -1,0 +1,209 @@
+//! Feature rows of one recording: the analysis [`Context`] taken from the
+//! recording's label and tach, and one [`FeatureRow`] per accelerometer
+//! channel (or per window of it).
+
+use anyhow::{Context as _, anyhow, bail};
+
+use super::extract::{Context, extract};
+use super::feature_set::FeatureSet;
+use super::framing::Framing;
+use crate::record::{Recording, Signal};
+
+/// Blade count used when the label has no `param.rub.blades` or gives 0
+/// (healthy draws carry no rub row): the six blades of the built-in DRBC
+/// model, so healthy and rub rows share their columns.
+pub const DEFAULT_BLADE_COUNT: usize = 6;
+
+/// Shortest frame the extractor accepts (samples).
+const MIN_FRAME_SAMPLES: usize = 64;
+
+/// Per-window analysis: frames of `length_s` every `hop_s` (s), the last
+/// partial frame dropped; lengths are rounded to whole samples.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Windowing {
+    pub length_s: f64,
+    pub hop_s: f64,
+}
+
+/// What identifies a row: file, channel, window, and the file's label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowKey {
+    /// File name (no folder).
+    pub file: String,
+    pub channel: String,
+    /// Label `class` (healthy, rub_single_point, …).
+    pub class: String,
+    /// Label `severity_grade` (0 no contact … 4), as stored.
+    pub severity_grade: String,
+    /// 0 for the whole record.
+    pub window_index: usize,
+    /// Window start from the record's first sample (s).
+    pub window_start_s: f64,
+    /// Window length (s); the whole record's duration without windowing.
+    pub window_duration_s: f64,
+}
+
+/// One CSV row: its key and its features.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeatureRow {
+    pub key: RowKey,
+    pub features: FeatureSet,
+}
+
+/// The analysis context of `rec`: N from `param.rub.blades` (else
+/// [`DEFAULT_BLADE_COUNT`]), f1 = `param.operating.speed_rpm` / 60 Hz,
+/// f2 = `param.operating.ratio` · f1, tach pulses of spools `lp` (inner)
+/// and `hp` (outer). The signal unit is left for the caller.
+pub fn context(rec: &Recording) -> anyhow::Result<Context> {
+    let blades = match rec.label.get("param.rub.blades") {
+        Some(v) => label_number::<usize>(v, "param.rub.blades")?,
+        None => 0,
+    };
+    let f1 = label_number::<f64>(required(rec, "param.operating.speed_rpm")?, "speed_rpm")? / 60.0;
+    let ratio = label_number::<f64>(required(rec, "param.operating.ratio")?, "ratio")?;
+    let tach = |spool: &str| {
+        rec.tach
+            .iter()
+            .find(|t| t.spool == spool)
+            .map(|t| t.pulse_times_s.clone())
+    };
+    Ok(Context {
+        blade_count: Some(if blades == 0 {
+            DEFAULT_BLADE_COUNT
+        } else {
+            blades
+        }),
+        inner_spool_hz: Some(f1),
+        outer_spool_hz: Some(ratio * f1),
+        inner_tach_s: tach("lp"),
+        outer_tach_s: tach("hp"),
+        ..Context::default()
+    })
+}
+
+fn required<'a>(rec: &'a Recording, key: &str) -> anyhow::Result<&'a str> {
+    rec.label
+        .get(key)
+        .map(String::as_str)
+        .ok_or_else(|| anyhow!("label has no '{key}'"))
+}
+
+fn label_number<T: std::str::FromStr>(text: &str, key: &str) -> anyhow::Result<T> {
+    text.parse()
+        .map_err(|_| anyhow!("label '{key}' = '{text}' is not a valid number"))
+}
+
+/// Rows of every accelerometer channel of `rec` (named `file`), in channel
+/// order, then window order.
+pub fn rows(
+    file: &str,
+    rec: &Recording,
+    windowing: Option<Windowing>,
+) -> anyhow::Result<Vec<FeatureRow>> {
+    if rec.accel.is_empty() {
+        bail!("no accelerometer channel");
+    }
+    let ctx = context(rec)?;
+    let class = required(rec, "class")?.to_owned();
+    let severity_grade = required(rec, "severity_grade")?.to_owned();
+    let mut out = Vec::new();
+    for signal in &rec.accel {
+        let key = RowKey {
+            file: file.to_owned(),
+            channel: signal.name.clone(),
+            class: class.clone(),
+            severity_grade: severity_grade.clone(),
+            window_index: 0,
+            window_start_s: 0.0,
+            window_duration_s: signal.samples.len() as f64 / signal.sample_rate_hz,
+        };
+        channel_rows(signal, &ctx, key, windowing, &mut out)
+            .with_context(|| format!("channel {}", signal.name))?;
+    }
+    Ok(out)
+}
+
+fn channel_rows(
+    signal: &Signal,
+    ctx: &Context,
+    key: RowKey,
+    windowing: Option<Windowing>,
+    out: &mut Vec<FeatureRow>,
+) -> anyhow::Result<()> {
+    let fs = signal.sample_rate_hz;
+    let x: Vec<f64> = signal.samples.iter().map(|&v| f64::from(v)).collect();
+    let ctx = Context {
+        signal_unit: signal.unit.clone(),
+        ..ctx.clone()
+    };
+    let Some(w) = windowing else {
+        out.push(FeatureRow {
+            key,
+            features: extract(&x, fs, &ctx)?,
+        });
+        return Ok(());
+    };
+    let framing = framing(w, fs, x.len())?;
+    for (index, frame) in framing.frames(&x)?.enumerate() {
+        let start_s = (index * framing.hop) as f64 / fs;
+        let duration_s = framing.frame_len as f64 / fs;
+        let window_ctx = Context {
+            inner_tach_s: ctx
+                .inner_tach_s
+                .as_deref()
+                .map(|p| within(p, start_s, duration_s)),
+            outer_tach_s: ctx
+                .outer_tach_s
+                .as_deref()
+                .map(|p| within(p, start_s, duration_s)),
+            ..ctx.clone()
+        };
+        let features = extract(frame, fs, &window_ctx)
+            .with_context(|| format!("window {index} at {start_s} s"))?;
+        out.push(FeatureRow {
+            key: RowKey {
+                window_index: index,
+                window_start_s: start_s,
+                window_duration_s: duration_s,
+                ..key.clone()
+            },
+            features,
+        });
+    }
+    Ok(())
+}
+
+/// Frames in samples of `w` at `fs` Hz for a record of `len` samples.
+fn framing(w: Windowing, fs: f64, len: usize) -> anyhow::Result<Framing> {
+    let frame_len = (w.length_s * fs).round() as usize;
+    let hop = (w.hop_s * fs).round() as usize;
+    let record_s = len as f64 / fs;
+    if frame_len < MIN_FRAME_SAMPLES {
+        bail!(
+            "--per-window {} s is {frame_len} samples at {fs} Hz: allowed: ≥ {MIN_FRAME_SAMPLES} samples",
+            w.length_s
+        );
+    }
+    if frame_len > len {
+        bail!(
+            "--per-window {} s is longer than the record ({record_s} s)",
+            w.length_s
+        );
+    }
+    if hop == 0 {
+        bail!(
+            "--hop {} s is under one sample at {fs} Hz: allowed: ≥ 1 sample",
+            w.hop_s
+        );
+    }
+    Ok(Framing::new(frame_len, hop)?)
+}
+
+/// Pulses in [start, start + duration) (s), as times from `start_s`.
+fn within(pulses_s: &[f64], start_s: f64, duration_s: f64) -> Vec<f64> {
+    pulses_s
+        .iter()
+        .filter(|&&t| t >= start_s && t < start_s + duration_s)
+        .map(|t| t - start_s)
+        .collect()
+}
