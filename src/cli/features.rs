@@ -9,8 +9,10 @@ use anyhow::{Context as _, bail};
 use rayon::prelude::*;
 
 use super::emit;
+use crate::features::Settings;
 use crate::features::recording_rows::{FeatureRow, Windowing, rows};
 use crate::features::row_table::{check_same_columns, write_columns_json, write_csv};
+use crate::features::spectrum::FrequencyBand;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -25,6 +27,10 @@ pub struct Args {
     /// Window hop (s); default: the window length (no overlap).
     #[arg(long, value_name = "HOP_S", requires = "per_window")]
     hop: Option<f64>,
+    /// Envelope band-pass (Hz) instead of the fast kurtogram's choice (the
+    /// kurtogram columns are then left out).
+    #[arg(long, num_args = 2, value_names = ["LOW_HZ", "HIGH_HZ"])]
+    envelope_band: Option<Vec<f64>>,
     /// Worker threads; default: one per core.
     #[arg(long)]
     jobs: Option<usize>,
@@ -32,15 +38,19 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let windowing = windowing(a.per_window, a.hop)?;
+    let settings = Settings {
+        envelope_band: a.envelope_band.as_deref().map(envelope_band).transpose()?,
+        ..Settings::default()
+    };
     check_out(&a.out)?;
     let files = inputs(&a.input)?;
     let table = match a.jobs {
-        None => table(&files, windowing)?,
+        None => table(&files, windowing, &settings)?,
         Some(0) => bail!("--jobs = 0: allowed: an integer ≥ 1"),
         Some(j) => rayon::ThreadPoolBuilder::new()
             .num_threads(j)
             .build()?
-            .install(|| table(&files, windowing))?,
+            .install(|| table(&files, windowing, &settings))?,
     };
     let sidecar = write(&a.out, &table)?;
     emit(&format!(
@@ -63,6 +73,18 @@ fn windowing(length: Option<f64>, hop: Option<f64>) -> anyhow::Result<Option<Win
         }
     }
     Ok(Some(Windowing { length_s, hop_s }))
+}
+
+/// The band of `--envelope-band LOW HIGH`; the Nyquist limit is checked
+/// per channel by the extractor.
+fn envelope_band(edges: &[f64]) -> anyhow::Result<FrequencyBand> {
+    let &[low_hz, high_hz] = edges else {
+        bail!("--envelope-band takes two frequencies (Hz)");
+    };
+    if !(low_hz.is_finite() && high_hz.is_finite() && low_hz >= 0.0 && high_hz > low_hz) {
+        bail!("--envelope-band {low_hz} {high_hz}: allowed: 0 ≤ LOW < HIGH, finite (Hz)");
+    }
+    Ok(FrequencyBand { low_hz, high_hz })
 }
 
 fn check_out(out: &Path) -> anyhow::Result<()> {
@@ -115,23 +137,28 @@ pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
 pub(super) fn table(
     files: &[PathBuf],
     windowing: Option<Windowing>,
+    settings: &Settings,
 ) -> anyhow::Result<Vec<FeatureRow>> {
     let per_file: Vec<Vec<FeatureRow>> = files
         .par_iter()
-        .map(|path| file_rows(path, windowing))
+        .map(|path| file_rows(path, windowing, settings))
         .collect::<anyhow::Result<_>>()?;
     let table: Vec<FeatureRow> = per_file.into_iter().flatten().collect();
     check_same_columns(&table).map_err(anyhow::Error::msg)?;
     Ok(table)
 }
 
-fn file_rows(path: &Path, windowing: Option<Windowing>) -> anyhow::Result<Vec<FeatureRow>> {
+fn file_rows(
+    path: &Path,
+    windowing: Option<Windowing>,
+    settings: &Settings,
+) -> anyhow::Result<Vec<FeatureRow>> {
     let rec = crate::record::read(path)?;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    rows(&name, &rec, windowing).with_context(|| format!("{}", path.display()))
+    rows(&name, &rec, windowing, settings).with_context(|| format!("{}", path.display()))
 }
 
 /// Writes the sidecar, then the CSV, each whole or not at all; returns the

@@ -4,7 +4,7 @@
 
 use anyhow::{Context as _, anyhow, bail};
 
-use super::extract::{Context, extract};
+use super::extract::{Context, Settings, extract};
 use super::feature_set::FeatureSet;
 use super::framing::Framing;
 use crate::record::{Recording, Signal};
@@ -94,16 +94,20 @@ fn label_number<T: std::str::FromStr>(text: &str, key: &str) -> anyhow::Result<T
 }
 
 /// Rows of every accelerometer channel of `rec` (named `file`), in channel
-/// order, then window order.
+/// order, then window order, analysed with `settings`.
 pub fn rows(
     file: &str,
     rec: &Recording,
     windowing: Option<Windowing>,
+    settings: &Settings,
 ) -> anyhow::Result<Vec<FeatureRow>> {
     if rec.accel.is_empty() {
         bail!("no accelerometer channel");
     }
-    let ctx = context(rec)?;
+    let ctx = Context {
+        settings: settings.clone(),
+        ..context(rec)?
+    };
     let class = required(rec, "class")?.to_owned();
     let severity_grade = required(rec, "severity_grade")?.to_owned();
     let mut out = Vec::new();

@@ -2,7 +2,8 @@
 //! (file, channel, label, window) before the features, and its sidecar JSON
 //! listing every column's name, unit, meaning and type ("text" or
 //! "number"). One header row of names; units live only in the sidecar, so
-//! `numpy.genfromtxt(names=True)` reads the file as it is.
+//! `numpy.genfromtxt(names=True)` reads the file as it is (the file column
+//! is `file_name`: genfromtxt renames a column called `file`).
 
 use std::io::{self, Write};
 
@@ -24,7 +25,7 @@ pub struct Column {
 
 /// The key columns, in CSV order: (name, unit, type, meaning).
 const KEY_COLUMNS: [(&str, &str, &str, &str); 7] = [
-    ("file", "", "text", "recording file name"),
+    ("file_name", "", "text", "recording file name (no folder)"),
     ("channel", "", "text", "accelerometer channel name"),
     ("class", "", "text", "label 'class' of the recording"),
     (
