@@ -1,0 +1,315 @@
+//! `rubsim features`: row order, per-window rows, the CSV as numpy reads
+//! it (the Python of `tools/python_env.sh` at `$RUBSIM_PYTHON` or
+//! `.venv/bin/python`; fails without it), and clear errors that leave no
+//! file behind.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use rubsim::dataset::{DatasetScenario, record_to};
+use rubsim::features::Settings;
+use rubsim::features::recording_rows::{DEFAULT_BLADE_COUNT, rows};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn scratch_dir(test: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = fs::remove_dir_all(&dir);
+    fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Recording 0 of the default dataset scenario (healthy), simulated once.
+fn recording() -> &'static Path {
+    static PATH: OnceLock<PathBuf> = OnceLock::new();
+    PATH.get_or_init(|| {
+        let dir = scratch_dir("features_cli_source");
+        let scenario = DatasetScenario::load(&root().join("scenarios/default.toml")).unwrap();
+        let path = dir.join("draw0.mcap");
+        record_to(&scenario, 0, &path).unwrap();
+        path
+    })
+}
+
+/// A folder holding the recording under each of `names`.
+fn dataset(test: &str, names: &[&str]) -> PathBuf {
+    let dir = scratch_dir(test);
+    let data = dir.join("data");
+    fs::create_dir_all(&data).unwrap();
+    for n in names {
+        fs::copy(recording(), data.join(n)).unwrap();
+    }
+    data
+}
+
+fn rubsim(args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rubsim"))
+        .arg("features")
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn python() -> PathBuf {
+    let python = std::env::var_os("RUBSIM_PYTHON")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root().join(".venv/bin/python"));
+    assert!(
+        python.exists(),
+        "no Python environment at {} (set RUBSIM_PYTHON or run `tools/python_env.sh .venv`)",
+        python.display()
+    );
+    python
+}
+
+/// Loads the CSV with numpy and the sidecar with json; prints the header,
+/// the row count, every column's unit and a few values, `repr` (exact).
+const NUMPY_CHECK: &str = r#"
+import json, sys
+import numpy as np
+csv, sidecar = sys.argv[1], sys.argv[2]
+t = np.genfromtxt(csv, names=True, delimiter=",", dtype=None, encoding="utf-8")
+cols = json.load(open(sidecar, encoding="utf-8"))["columns"]
+assert list(t.dtype.names) == [c["name"] for c in cols], "header and sidecar differ"
+for c in cols:
+    assert {"name", "unit", "meaning", "type"} <= set(c), c
+    kind = t.dtype[c["name"]].kind
+    assert (kind == "U") == (c["type"] == "text"), (c["name"], kind, c["type"])
+print("rows", t.shape[0])
+print("units", ";".join(c["name"] + "=" + c["unit"] for c in cols))
+for name in ["rms", "kurtosis", "impact_frequency", "psd_total_power", "order_inner_speed"]:
+    print("value", name, ";".join(repr(float(v)) for v in t[name]))
+print("keys", ";".join(f"{f}|{c}|{k}|{s}" for f, c, k, s in zip(t["file_name"], t["channel"], t["class"], t["severity_grade"])))
+"#;
+
+#[test]
+fn numpy_reads_the_documented_columns_and_rusts_values() {
+    let data = dataset("features_cli_numpy", &["b.mcap", "a.mcap"]);
+    let csv = data.parent().unwrap().join("features.csv");
+    let run = rubsim(&[data.as_os_str(), "--out".as_ref(), csv.as_os_str()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let sidecar = csv.with_extension("columns.json");
+    let py = Command::new(python())
+        .args(["-c", NUMPY_CHECK])
+        .arg(&csv)
+        .arg(&sidecar)
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&py.stdout).into_owned();
+    println!("{out}{}", String::from_utf8_lossy(&py.stderr));
+    assert!(py.status.success(), "numpy check failed");
+    let line = |key: &str| {
+        out.lines()
+            .find_map(|l| l.strip_prefix(&format!("{key} ")))
+            .unwrap_or_else(|| panic!("no '{key}' line"))
+            .to_string()
+    };
+    assert_eq!(line("rows"), "8");
+
+    // Row order: file name, then channel; Rust's features of each row.
+    let rec = rubsim::record::read(recording()).unwrap();
+    let mut expected = rows("a.mcap", &rec, None, &Settings::default()).unwrap();
+    expected.extend(rows("b.mcap", &rec, None, &Settings::default()).unwrap());
+    let keys: Vec<String> = (expected.iter())
+        .map(|r| {
+            let k = &r.key;
+            format!("{}|{}|{}|{}", k.file, k.channel, k.class, k.severity_grade)
+        })
+        .collect();
+    assert_eq!(line("keys"), keys.join(";"));
+    for name in [
+        "rms",
+        "kurtosis",
+        "impact_frequency",
+        "psd_total_power",
+        "order_inner_speed",
+    ] {
+        let rust: Vec<f64> = expected
+            .iter()
+            .map(|r| r.features.get(name).unwrap())
+            .collect();
+        let python: Vec<f64> = (line(&format!("value {name}")).split(';'))
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(python, rust, "{name}: Python and Rust differ");
+    }
+    let units = line("units");
+    for unit in [
+        "file_name=",
+        "window_start=s",
+        "rms=m/s^2",
+        "psd_total_power=m/s^2^2",
+        "impact_frequency=Hz",
+        "kurtosis=1",
+    ] {
+        assert!(units.contains(unit), "no '{unit}' in {units}");
+    }
+    // A healthy draw has no rub row: the default blade count sets N f1.
+    let f1 = rec.label["param.operating.speed_rpm"]
+        .parse::<f64>()
+        .unwrap()
+        / 60.0;
+    assert_eq!(
+        expected[0].features.get("impact_expected_inner"),
+        Some(DEFAULT_BLADE_COUNT as f64 * f1)
+    );
+}
+
+#[test]
+fn per_window_rows_in_channel_then_window_order() {
+    let data = dataset("features_cli_windows", &["x.mcap"]);
+    let file = data.join("x.mcap");
+    let csv = data.parent().unwrap().join("w.csv");
+    let run = rubsim(&[
+        file.as_os_str(),
+        "--out".as_ref(),
+        csv.as_os_str(),
+        "--per-window".as_ref(),
+        "0.5".as_ref(),
+        "--hop".as_ref(),
+        "0.25".as_ref(),
+        "--jobs".as_ref(),
+        "2".as_ref(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = fs::read_to_string(&csv).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let lines: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    // 2 s records: 1 + (2 - 0.5) / 0.25 = 7 windows per channel.
+    assert_eq!(lines.len(), 4 * 7);
+    for (i, l) in lines.iter().enumerate() {
+        assert_eq!(l[col("window_index")], (i % 7).to_string());
+        assert_eq!(
+            l[col("window_start")].parse::<f64>().unwrap(),
+            0.25 * (i % 7) as f64
+        );
+        assert_eq!(l[col("window_duration")], "0.5");
+    }
+    let speed: f64 = lines[3][col("order_inner_speed")].parse().unwrap();
+    let rec = rubsim::record::read(&file).unwrap();
+    let f1 = rec.label["param.operating.speed_rpm"]
+        .parse::<f64>()
+        .unwrap()
+        / 60.0;
+    assert!(
+        (speed - f1).abs() < 1e-3 * f1,
+        "window tach speed {speed} Hz, f1 {f1} Hz"
+    );
+}
+
+/// A refused run: non-zero exit, `needle` in the message, no output file
+/// (nor partial) in `out`'s folder.
+fn refused(args: &[&std::ffi::OsStr], out: &Path, needle: &str) {
+    let run = rubsim(args);
+    let err = String::from_utf8_lossy(&run.stderr);
+    println!("{err}");
+    assert!(!run.status.success(), "accepted: {args:?}");
+    assert!(err.contains(needle), "'{needle}' not in: {err}");
+    if let Some(dir) = out.parent().filter(|d| d.is_dir()) {
+        let left: Vec<_> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .filter(|n| n.to_string_lossy().contains("out"))
+            .collect();
+        assert!(left.is_empty(), "left behind: {left:?}");
+    }
+}
+
+#[test]
+fn bad_inputs_are_named_and_leave_no_csv() {
+    let data = dataset("features_cli_bad", &["good.mcap"]);
+    let dir = data.parent().unwrap().to_path_buf();
+    let out = dir.join("out.csv");
+    let o = out.as_os_str();
+    let flag = |s: &'static str| -> &std::ffi::OsStr { s.as_ref() };
+
+    let missing = dir.join("missing.mcap");
+    refused(
+        &[missing.as_os_str(), flag("--out"), o],
+        &out,
+        &missing.display().to_string(),
+    );
+
+    let fake = dir.join("fake").join("notes.mcap");
+    fs::create_dir_all(fake.parent().unwrap()).unwrap();
+    fs::write(&fake, "not an MCAP file").unwrap();
+    refused(
+        &[fake.as_os_str(), flag("--out"), o],
+        &out,
+        &fake.display().to_string(),
+    );
+    // A folder with a bad file among good ones fails as a whole.
+    fs::copy(&fake, data.join("z_bad.mcap")).unwrap();
+    refused(&[data.as_os_str(), flag("--out"), o], &out, "z_bad.mcap");
+    fs::remove_file(data.join("z_bad.mcap")).unwrap();
+
+    let empty = dir.join("empty");
+    fs::create_dir_all(&empty).unwrap();
+    fs::write(empty.join("readme.txt"), "no recordings").unwrap();
+    refused(&[empty.as_os_str(), flag("--out"), o], &out, "no *.mcap");
+
+    let d = data.as_os_str();
+    for (args, needle) in [
+        (vec![flag("--per-window"), flag("0")], "--per-window = 0"),
+        (
+            vec![flag("--per-window"), flag("NaN")],
+            "--per-window = NaN",
+        ),
+        (
+            vec![flag("--per-window"), flag("5")],
+            "--per-window 5 s is longer",
+        ),
+        (
+            vec![flag("--per-window"), flag("0.001")],
+            "--per-window 0.001 s is 26 samples",
+        ),
+        (
+            vec![flag("--per-window"), flag("0.5"), flag("--hop=-1")],
+            "--hop = -1",
+        ),
+        (vec![flag("--hop"), flag("0.5")], "--per-window"),
+        (vec![flag("--jobs"), flag("0")], "--jobs = 0"),
+        (
+            vec![flag("--envelope-band"), flag("500"), flag("100")],
+            "--envelope-band 500 100",
+        ),
+        (
+            vec![flag("--envelope-band"), flag("100"), flag("20000")],
+            "Nyquist",
+        ),
+    ] {
+        let mut all = vec![d, flag("--out"), o];
+        all.extend(args);
+        refused(&all, &out, needle);
+    }
+
+    let no_dir = dir.join("nowhere").join("out.csv");
+    refused(
+        &[d, flag("--out"), no_dir.as_os_str()],
+        &no_dir,
+        "does not exist",
+    );
+    let not_csv = dir.join("out.txt");
+    refused(
+        &[d, flag("--out"), not_csv.as_os_str()],
+        &not_csv,
+        "ending in .csv",
+    );
+}
