@@ -11,6 +11,8 @@ use crate::sim::{Integrator, Scenario, StepPlan, default_basis, simulate};
 
 /// The paper's κ = 1.6 rub case, built in so the benchmark runs anywhere.
 const FIG10: &str = include_str!("../../scenarios/paper_fig10_rub_k1.6.toml");
+/// The default dataset scenario, for the features benchmark's recordings.
+const DEFAULT_DATASET: &str = include_str!("../../scenarios/default.toml");
 use crate::units::rad_per_s_from_rpm;
 
 #[derive(Debug, clap::Args)]
@@ -30,6 +32,9 @@ enum Which {
     /// Rub transient of the paper's κ = 1.6 case (Fig. 10): steps per
     /// second and wall time of a 2 s recording at 25.6 kHz.
     Transient,
+    /// `rubsim features` on 2 s, 25.6 kHz, 4-channel recordings of the
+    /// default dataset scenario: read MCAP + extract, recordings/s.
+    Features,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -39,6 +44,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     match a.which {
         Which::Modal => modal(a.repeats),
         Which::Transient => transient(a.repeats),
+        Which::Features => features(a.repeats),
     }
 }
 
@@ -171,5 +177,83 @@ fn transient(repeats: usize) -> anyhow::Result<()> {
         text,
         "wall time of `simulate` (model to resampled 2 s recording, one thread): {wall:.3} s (median of {few})"
     )?;
+    emit(&text)
+}
+
+/// Copies of each simulated recording in the features benchmark's folder:
+/// enough files to keep 2 workers busy.
+const FEATURE_COPIES: usize = 16;
+
+/// Simulates a healthy and a rub draw of the built-in default dataset
+/// scenario, copies each [`FEATURE_COPIES`] times into a scratch folder and
+/// times the `rubsim features` table on 1 and 2 threads.
+fn features(repeats: usize) -> anyhow::Result<()> {
+    use crate::dataset::{Class, DatasetScenario, draw, record_to};
+    use crate::features::Settings;
+    let dir = std::env::temp_dir().join(format!("rubsim-bench-features-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let scenario_path = dir.join("default.toml");
+    std::fs::write(&scenario_path, DEFAULT_DATASET)?;
+    let scenario = DatasetScenario::load(&scenario_path)?;
+    let rub = (0..1000)
+        .find(|&i| draw(&scenario, i).is_ok_and(|d| d.class != Class::Healthy))
+        .ok_or_else(|| anyhow::anyhow!("no rub draw in the first 1000"))?;
+    let mut files = Vec::new();
+    for index in [0, rub] {
+        let source = dir.join(format!("source_{index}.mcap"));
+        record_to(&scenario, index, &source)?;
+        for copy in 0..FEATURE_COPIES {
+            let path = dir.join(format!("r{index:04}_{copy:02}.mcap"));
+            std::fs::copy(&source, &path)?;
+            files.push(path);
+        }
+        std::fs::remove_file(&source)?;
+    }
+    files.sort();
+    let settings = Settings::default();
+    let table = super::features::table(&files, None, &settings)?;
+    let per_recording = table.len() / files.len() * table[0].features.len();
+    let mut text = String::new();
+    writeln!(
+        text,
+        "{} recordings (indices 0 and {rub} of the default dataset scenario, {} copies each): \
+         {} channels, {} features per channel, {per_recording} per recording",
+        files.len(),
+        FEATURE_COPIES,
+        table.len() / files.len(),
+        table[0].features.len()
+    )?;
+    writeln!(
+        text,
+        "| threads | runs | median per batch | per recording | recordings/s |"
+    )?;
+    writeln!(text, "| ---: | ---: | ---: | ---: | ---: |")?;
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()?;
+        let t = median_seconds(repeats, || {
+            pool.install(|| super::features::table(&files, None, &settings))
+                .expect("the benchmark recordings extract");
+        });
+        writeln!(
+            text,
+            "| {threads} | {repeats} | {:.3} s | {:.2} ms | {:.0} |",
+            t,
+            1e3 * t / files.len() as f64,
+            files.len() as f64 / t
+        )?;
+    }
+    let read = median_seconds(repeats, || {
+        for f in &files {
+            crate::record::read(f).expect("the benchmark recordings read");
+        }
+    });
+    writeln!(
+        text,
+        "of which reading the MCAP files alone (1 thread): {:.2} ms per recording",
+        1e3 * read / files.len() as f64
+    )?;
+    std::fs::remove_dir_all(&dir)?;
     emit(&text)
 }
