@@ -56,11 +56,11 @@ pub struct FeatureRow {
 /// and `hp` (outer). The signal unit is left for the caller.
 pub fn context(rec: &Recording) -> anyhow::Result<Context> {
     let blades = match rec.label.get("param.rub.blades") {
-        Some(v) => label_number::<usize>(v, "param.rub.blades")?,
+        Some(_) => label_number::<usize>(rec, "param.rub.blades")?,
         None => 0,
     };
-    let f1 = label_number::<f64>(required(rec, "param.operating.speed_rpm")?, "speed_rpm")? / 60.0;
-    let ratio = label_number::<f64>(required(rec, "param.operating.ratio")?, "ratio")?;
+    let f1 = label_number::<f64>(rec, "param.operating.speed_rpm")? / 60.0;
+    let ratio = label_number::<f64>(rec, "param.operating.ratio")?;
     let tach = |spool: &str| {
         rec.tach
             .iter()
@@ -88,7 +88,8 @@ fn required<'a>(rec: &'a Recording, key: &str) -> anyhow::Result<&'a str> {
         .ok_or_else(|| anyhow!("label has no '{key}'"))
 }
 
-fn label_number<T: std::str::FromStr>(text: &str, key: &str) -> anyhow::Result<T> {
+fn label_number<T: std::str::FromStr>(rec: &Recording, key: &str) -> anyhow::Result<T> {
+    let text = required(rec, key)?;
     text.parse()
         .map_err(|_| anyhow!("label '{key}' = '{text}' is not a valid number"))
 }
