@@ -2,6 +2,7 @@
 
 mod bench;
 mod campbell;
+mod generate;
 mod modes;
 mod record;
 mod simulate;
@@ -35,6 +36,10 @@ enum Command {
     Record(record::RecordArgs),
     /// Label, parameters, channels and strongest lines of a recording.
     Inspect(record::InspectArgs),
+    /// Many recordings of a dataset scenario: parallel, resumable, sharded.
+    Generate(generate::GenerateArgs),
+    /// Joins complete shard directories into one dataset directory.
+    Merge(generate::MergeArgs),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
 }
@@ -48,6 +53,8 @@ impl Cli {
             Command::Simulate(a) => simulate::run(a),
             Command::Record(a) => record::record(a),
             Command::Inspect(a) => record::inspect(a),
+            Command::Generate(a) => generate::generate_cmd(a),
+            Command::Merge(a) => generate::merge_cmd(a),
             Command::Bench(a) => bench::run(a),
         }
     }

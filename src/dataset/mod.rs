@@ -2,10 +2,16 @@
 //! index, and the labelled recording of each draw.
 
 pub mod draw;
+pub mod generate;
+pub mod info;
+pub mod manifest;
+pub mod merge;
+pub mod outdir;
 pub mod param;
 pub mod recorder;
 pub mod scenario;
 pub mod seeds;
+pub mod split;
 
 pub use draw::{Class, Draw, draw};
 pub use recorder::{record, record_to, severity_grade};

@@ -1,0 +1,131 @@
+//! The manifest: one JSON line per recording (`manifest.jsonl`), sorted by
+//! index, with everything a loader needs to pick files without opening
+//! them: label, severity, every sampled parameter, group, split, hash.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::Context;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::split::Split;
+use crate::record::Recording;
+
+/// File name of the manifest inside a dataset directory.
+pub const MANIFEST: &str = "manifest.jsonl";
+
+/// One recording of the dataset.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Recording index (selects the draw).
+    pub index: u64,
+    /// File name relative to the dataset directory.
+    pub path: String,
+    /// Health class (`healthy`, `rub_single_point`, `rub_multi_point`).
+    pub class: String,
+    /// Ordinal severity 0–4 from the peak contact force.
+    pub severity_grade: u8,
+    /// Peak blade-casing contact force (N).
+    pub peak_contact_force_n: f64,
+    /// Peak penetration (m).
+    pub peak_penetration_m: f64,
+    /// Fraction of samples in contact.
+    pub contact_duty_fraction: f64,
+    /// Contact events per inner-spool revolution.
+    pub impacts_per_revolution: f64,
+    /// Dataset seed.
+    pub seed: u64,
+    /// Engine build (group id).
+    pub build: u64,
+    /// Split of the build.
+    pub split: Split,
+    /// sha256 of the file (hex).
+    pub sha256: String,
+    /// File size (bytes).
+    pub bytes: u64,
+    /// Every sampled parameter, units in the names.
+    pub parameters: BTreeMap<String, f64>,
+}
+
+impl Row {
+    /// The row of a recording written as `path` (file `bytes`).
+    pub fn new(
+        rec: &Recording,
+        path: &str,
+        seed: u64,
+        split: Split,
+        bytes: &[u8],
+    ) -> anyhow::Result<Row> {
+        let label = |k: &str| -> anyhow::Result<&str> {
+            rec.label
+                .get(k)
+                .map(String::as_str)
+                .with_context(|| format!("{path}: label has no `{k}`"))
+        };
+        let number = |k: &str| -> anyhow::Result<f64> {
+            label(k)?
+                .parse()
+                .with_context(|| format!("{path}: label `{k}` is not a number"))
+        };
+        let parameters = rec
+            .label
+            .iter()
+            .filter_map(|(k, v)| k.strip_prefix("param.").map(|k| (k, v)))
+            .map(|(k, v)| {
+                let x = v
+                    .parse()
+                    .with_context(|| format!("{path}: parameter `{k}` = {v} is not a number"))?;
+                Ok((k.to_string(), x))
+            })
+            .collect::<anyhow::Result<_>>()?;
+        Ok(Row {
+            index: label("index")?.parse()?,
+            path: path.into(),
+            class: label("class")?.into(),
+            severity_grade: label("severity_grade")?.parse()?,
+            peak_contact_force_n: number("peak_contact_force_n")?,
+            peak_penetration_m: number("peak_penetration_m")?,
+            contact_duty_fraction: number("contact_duty_fraction")?,
+            impacts_per_revolution: number("impacts_per_revolution")?,
+            seed,
+            build: label("build")?.parse()?,
+            split,
+            sha256: sha256_hex(bytes),
+            bytes: bytes.len() as u64,
+            parameters,
+        })
+    }
+}
+
+/// sha256 of bytes, lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The manifest text of rows (sorted by index by the caller).
+pub fn to_jsonl(rows: &[Row]) -> anyhow::Result<String> {
+    let mut text = String::new();
+    for r in rows {
+        text.push_str(&serde_json::to_string(r)?);
+        text.push('\n');
+    }
+    Ok(text)
+}
+
+/// Reads `dir/manifest.jsonl`.
+pub fn read(dir: &Path) -> anyhow::Result<Vec<Row>> {
+    let path = dir.join(MANIFEST);
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("{}: cannot read the manifest", path.display()))?;
+    text.lines()
+        .enumerate()
+        .map(|(k, line)| {
+            serde_json::from_str(line)
+                .with_context(|| format!("{} line {}: not a manifest row", path.display(), k + 1))
+        })
+        .collect()
+}

@@ -1,0 +1,85 @@
+//! The dataset directory: file names from indices only, the checks before
+//! anything is written (a file in the way, another dataset, a foreign
+//! folder), stale temporary files, and the final manifest + description.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+
+use super::info::DatasetInfo;
+use super::manifest::{MANIFEST, Row, to_jsonl};
+
+/// `rec_000123.mcap`: the file of recording `index`.
+pub fn file_name(index: u64) -> String {
+    format!("rec_{index:06}.mcap")
+}
+
+/// Makes `out` ready for `info`: creates it, or checks that it is empty or
+/// already holds this very dataset (then it is resumed). Writes `info`
+/// (incomplete) first so an interrupted directory is still recognised, and
+/// removes stale temporary files.
+pub fn prepare(out: &Path, info: &DatasetInfo) -> anyhow::Result<()> {
+    let identity = &info.identity;
+    let allowed = "allowed: a new or empty directory, or one holding this same dataset";
+    if out.exists() && !out.is_dir() {
+        bail!(
+            "--out {}: exists and is not a directory; {allowed}",
+            out.display()
+        );
+    }
+    std::fs::create_dir_all(out).with_context(|| {
+        format!(
+            "--out {}: cannot create the directory; {allowed}",
+            out.display()
+        )
+    })?;
+    match DatasetInfo::read(out)? {
+        Some(old) => {
+            let diff = old.identity.differences(identity)?;
+            if !diff.is_empty() {
+                bail!(
+                    "--out {}: holds a different dataset ({}); {allowed} (nothing was changed)",
+                    out.display(),
+                    diff.join("; ")
+                );
+            }
+        }
+        None => {
+            let entries = std::fs::read_dir(out)
+                .with_context(|| format!("--out {}: cannot list", out.display()))?;
+            if entries.count() > 0 {
+                bail!(
+                    "--out {}: not empty and has no dataset.json; {allowed} (nothing was changed)",
+                    out.display()
+                );
+            }
+        }
+    }
+    info.write(out)
+        .with_context(|| format!("--out {}: cannot write", out.display()))?;
+    remove_stale_temporaries(out)
+}
+
+/// Removes temporary files of interrupted writes (hidden names ending
+/// `.tmp`, or holding `.partial-`): they never carry a final name.
+pub fn remove_stale_temporaries(out: &Path) -> anyhow::Result<()> {
+    for entry in std::fs::read_dir(out)? {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') && (name.ends_with(".tmp") || name.contains(".partial-")) {
+            std::fs::remove_file(entry.path())
+                .with_context(|| format!("{}: cannot remove stale temporary file", name))?;
+        }
+    }
+    Ok(())
+}
+
+/// Writes the manifest (rows sorted by index) and the final `dataset.json`,
+/// each atomically.
+pub fn finish(out: &Path, base: &DatasetInfo, rows: &mut [Row]) -> anyhow::Result<DatasetInfo> {
+    rows.sort_by_key(|r| r.index);
+    crate::atomic::write_bytes(&out.join(MANIFEST), to_jsonl(rows)?.as_bytes())?;
+    let info = base.with_rows(rows);
+    info.write(out)?;
+    Ok(info)
+}
