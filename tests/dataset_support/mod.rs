@@ -46,7 +46,7 @@ pub fn rubsim() -> Command {
 }
 
 /// Runs rubsim with `args`, printing its output.
-pub fn run(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
+pub fn run<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> Output {
     let out = rubsim()
         .args(args.iter().map(|a| a.as_ref()))
         .output()
