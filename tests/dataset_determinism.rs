@@ -33,7 +33,12 @@ fn jobs_and_shards_give_identical_bytes() {
         assert_eq!(indices.len(), COUNT as usize / 2);
     }
     let merged = dir.join("merged");
-    let o = run(&[&"merge", &merged, &shards[0], &shards[1]]);
+    let o = run(&[
+        "merge".as_ref(),
+        merged.as_os_str(),
+        shards[0].as_os_str(),
+        shards[1].as_os_str(),
+    ]);
     assert!(o.status.success());
     assert_same_dir(&one, &merged);
     println!("jobs 1, jobs 2 and shards 0/2 + 1/2 merged: {COUNT} recordings, identical bytes");
