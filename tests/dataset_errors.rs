@@ -50,7 +50,14 @@ fn unknown_scenario_key_is_named() {
     )
     .unwrap();
     let out = dir.join("out");
-    fails_with(&run(&gen_args(&bad, &out)), &["recordings_per_biuld"]);
+    fails_with(
+        &run(&gen_args(&bad, &out)),
+        &[
+            "recordings_per_biuld",
+            "expected one of",
+            "recordings_per_build",
+        ],
+    );
     assert!(!out.exists(), "nothing is created for a bad scenario");
 }
 
@@ -87,12 +94,15 @@ fn a_different_dataset_is_never_overwritten() {
     fs::write(&other_scenario, text.replace("seed = 20190101", "seed = 7")).unwrap();
     fails_with(
         &run(&gen_args(&other_scenario, &out)),
-        &["different dataset", "seed", "20190101", "7"],
+        &["different dataset", "seed: 20190101 here, 7 requested"],
     );
     // Same scenario, another count or split rule: also another dataset.
     let mut args = gen_args(&scenario, &out);
     args[5] = "3".into();
-    fails_with(&run(&args), &["different dataset", "count"]);
+    fails_with(
+        &run(&args),
+        &["different dataset", "count: 2 here, 3 requested"],
+    );
     args = gen_args(&scenario, &out);
     args.extend(["--split-by".into(), "speed".into()]);
     fails_with(&run(&args), &["different dataset", "split"]);

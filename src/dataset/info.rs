@@ -100,13 +100,17 @@ impl Identity {
         })
     }
 
-    /// The fields where `other` differs, with both values.
-    pub fn differences(&self, other: &Identity) -> anyhow::Result<Vec<String>> {
-        let (a, b) = (serde_json::to_value(self)?, serde_json::to_value(other)?);
+    /// The fields where `requested` differs from this (existing) identity,
+    /// with both values.
+    pub fn differences(&self, requested: &Identity) -> anyhow::Result<Vec<String>> {
+        let (a, b) = (
+            serde_json::to_value(self)?,
+            serde_json::to_value(requested)?,
+        );
         let (a, b) = (a.as_object().unwrap(), b.as_object().unwrap());
         Ok(a.iter()
             .filter(|(k, v)| b.get(*k) != Some(*v))
-            .map(|(k, v)| format!("{k}: {} here, {} requested", b[k], v))
+            .map(|(k, v)| format!("{k}: {v} here, {} requested", b[k]))
             .collect())
     }
 }

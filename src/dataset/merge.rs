@@ -28,7 +28,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> anyhow::Result<DatasetInfo> {
         let info = complete_info(dir)?;
         let mut identity = info.identity.clone();
         identity.shard = None;
-        let diff = base.identity.differences(&identity)?;
+        let diff = identity.differences(&base.identity)?;
         if !diff.is_empty() {
             bail!(
                 "{}: not a shard of the same dataset as {} ({})",
