@@ -67,6 +67,8 @@ impl fmt::Display for Shard {
 /// What makes two directories the same dataset (or shards of it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Identity {
+    /// rubsim version: another version may draw or write other bytes.
+    pub rubsim_version: String,
     /// Dataset family name.
     pub name: String,
     /// Dataset seed.
@@ -91,6 +93,7 @@ impl Identity {
         split: SplitRule,
     ) -> anyhow::Result<Identity> {
         Ok(Identity {
+            rubsim_version: env!("CARGO_PKG_VERSION").into(),
             name: d.file.name.clone(),
             seed: d.file.seed,
             scenario_sha256: sha256_hex(canonical_scenario(d)?.as_bytes()),
@@ -128,8 +131,6 @@ fn canonical_scenario(d: &DatasetScenario) -> anyhow::Result<String> {
 pub struct DatasetInfo {
     /// [`FORMAT`].
     pub format: String,
-    /// rubsim version that wrote it.
-    pub rubsim_version: String,
     /// What the directory is.
     pub identity: Identity,
     /// The split rule in words.
@@ -158,7 +159,6 @@ impl DatasetInfo {
     pub fn new(d: &DatasetScenario, identity: Identity) -> anyhow::Result<DatasetInfo> {
         Ok(DatasetInfo {
             format: FORMAT.into(),
-            rubsim_version: env!("CARGO_PKG_VERSION").into(),
             split_rule: identity.split.to_string(),
             identity,
             scenario: serde_json::to_value(&d.file)?,
