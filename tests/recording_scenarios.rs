@@ -285,3 +285,26 @@ fn unwritable_outputs_are_errors_and_keep_what_exists() {
         .collect();
     assert!(partial.is_empty(), "temporary files left");
 }
+
+#[test]
+fn contacts_under_way_at_the_start_are_clipped_to_the_recording() {
+    // Regression: a contact that began in the filter pad before t = 0 kept
+    // its negative start and the writer refused the recording (index 17
+    // of the default scenario). Every event must lie within [0, duration].
+    let dir = tmp("clip");
+    let path = scenario(&dir, "s", &SHORT);
+    let s = DatasetScenario::load(&path).unwrap();
+    let mut with_events = 0;
+    for index in 0..20 {
+        let rec = record_to(&s, index, &dir.join(format!("r{index}.mcap")))
+            .unwrap_or_else(|e| panic!("index {index}: {e:#}"));
+        assert!(
+            rec.rub_events
+                .iter()
+                .all(|e| e.start_s >= 0.0 && e.end_s <= 0.5 && e.start_s <= e.end_s),
+            "index {index}"
+        );
+        with_events += usize::from(!rec.rub_events.is_empty());
+    }
+    assert!(with_events >= 5, "only {with_events} of 20 draws rub");
+}

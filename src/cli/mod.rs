@@ -3,6 +3,7 @@
 mod bench;
 mod campbell;
 mod features;
+mod generate;
 mod modes;
 mod record;
 mod simulate;
@@ -38,6 +39,10 @@ enum Command {
     Inspect(record::InspectArgs),
     /// Feature table (CSV + column JSON) of a recording or a folder of them.
     Features(features::Args),
+    /// Many recordings of a dataset scenario: parallel, resumable, sharded.
+    Generate(generate::GenerateArgs),
+    /// Joins complete shard directories into one dataset directory.
+    Merge(generate::MergeArgs),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
 }
@@ -52,6 +57,8 @@ impl Cli {
             Command::Record(a) => record::record(a),
             Command::Inspect(a) => record::inspect(a),
             Command::Features(a) => features::run(a),
+            Command::Generate(a) => generate::generate_cmd(a),
+            Command::Merge(a) => generate::merge_cmd(a),
             Command::Bench(a) => bench::run(a),
         }
     }

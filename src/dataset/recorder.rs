@@ -141,8 +141,10 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
             .events
             .iter()
             .map(|e| RubEvent {
-                start_s: e.start_s,
-                end_s: e.end_s,
+                // A contact under way when the recording starts (or ends) is
+                // clipped to it: the recording holds only [0, duration].
+                start_s: e.start_s.max(0.0),
+                end_s: e.end_s.min(duration),
                 blade: e.blade as u32,
                 peak_force_n: e.peak_force_n,
                 peak_penetration_m: e.peak_penetration_m,
