@@ -6,27 +6,14 @@
 
 mod dataset_support;
 
+mod python_env;
+use python_env::python;
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use dataset_support::{generate, manifest, scratch_dir, short_scenario};
 use rubsim::dataset::manifest::sha256_hex;
-
-fn python() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let python = std::env::var_os("RUBSIM_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv/bin/python"));
-    assert!(
-        python.exists(),
-        "no Python environment at {} (set RUBSIM_PYTHON or create .venv): run \
-         `tools/python_env.sh .venv` in {}",
-        python.display(),
-        root.display()
-    );
-    python
-}
 
 fn loader(dir: &Path, extra: &[&str]) -> String {
     let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/rubsim_dataset.py");

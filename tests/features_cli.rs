@@ -3,6 +3,8 @@
 //! `.venv/bin/python`; fails without it), and clear errors that leave no
 //! file behind.
 
+mod python_env;
+use python_env::python;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -52,18 +54,6 @@ fn rubsim(args: &[&std::ffi::OsStr]) -> Output {
         .args(args)
         .output()
         .unwrap()
-}
-
-fn python() -> PathBuf {
-    let python = std::env::var_os("RUBSIM_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root().join(".venv/bin/python"));
-    assert!(
-        python.exists(),
-        "no Python environment at {} (set RUBSIM_PYTHON or run `tools/python_env.sh .venv`)",
-        python.display()
-    );
-    python
 }
 
 /// Loads the CSV with numpy and the sidecar with json; prints the header,

@@ -6,27 +6,14 @@
 
 mod record_support;
 
+mod python_env;
+use python_env::python;
 use std::fs;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
 use record_support::{scratch_dir, synthetic};
 use rubsim::record::{self, Recording};
-
-fn python() -> PathBuf {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let python = std::env::var_os("RUBSIM_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| root.join(".venv/bin/python"));
-    assert!(
-        python.exists(),
-        "no Python environment at {} (set RUBSIM_PYTHON or create .venv): run \
-         `tools/python_env.sh .venv` in {}",
-        python.display(),
-        root.display()
-    );
-    python
-}
 
 fn little_endian<T: Copy, const N: usize>(values: &[T], bytes: fn(T) -> [u8; N]) -> Vec<u8> {
     values.iter().flat_map(|&v| bytes(v)).collect()

@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod python_env;
+
+use python_env::python;
 use rubsim::dataset::{DatasetScenario, record, record_to};
 use rubsim::record;
 
@@ -88,13 +91,7 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
         }
         files.push(out);
     }
-    let python = std::env::var_os("RUBSIM_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"));
-    assert!(
-        python.exists(),
-        "no Python environment: run `tools/python_env.sh .venv`"
-    );
+    let python = python();
     let run = Command::new(&python)
         .arg("tools/validate_mcap.py")
         .args(&files)
