@@ -161,7 +161,6 @@ pub struct Integrator<'a> {
     plan: StepPlan,
     newmark: Newmark,
     omega_sq: Vec<f64>,
-    damping: Vec<f64>,
     s_inv: Vec<f64>,
     probe_rows: Vec<Vec<f64>>,
     unbalance_rows: Vec<[Vec<f64>; 2]>,
@@ -218,7 +217,6 @@ impl<'a> Integrator<'a> {
             scenario,
             plan,
             newmark,
-            damping: (0..r * r).map(|k| d[(k / r, k % r)]).collect(),
             s_inv: s_inv_rows,
             probe_rows: scenario.outputs.iter().map(|p| row(p.dof())).collect(),
             unbalance_rows: scenario
@@ -273,18 +271,23 @@ impl<'a> Integrator<'a> {
         let (mut d_n, mut dv_n, mut da_n) = (rel_of(&q), rel_of(&v), rel_of(&a));
         let (mut f, mut hist, mut rhs, mut q_new) =
             (vec![0.0; r], vec![0.0; r], vec![0.0; r], vec![0.0; r]);
+        let (half_dt, two_over_dt) = (0.5 * dt, 2.0 / dt);
         for step in 0..self.plan.steps {
             let t = self.plan.start + (step + 1) as f64 * dt;
             self.unbalance_force(t, &mut f);
-            // rhs = f + a0 q + a2 v + a + D (a1 q + v)   (β = 1/4, γ = 1/2)
+            // S q' = f + a + a0 q + a2 v + D w with w = a1 q + v. Since
+            // D = (S − a0 I − Λ)/a1, S⁻¹ D w = w/a1 − S⁻¹ (a0 I + Λ) w/a1, so
+            // q' = q + (Δt/2) v + S⁻¹ g, g = f + a + (2/Δt) v − Λ (q + (Δt/2) v):
+            // one dense product per step instead of two, and no large
+            // a0 q terms to cancel (β = 1/4, γ = 1/2).
             for i in 0..r {
-                hist[i] = nm.a1 * q[i] + v[i];
-            }
-            matvec(&self.damping, &hist, &mut rhs);
-            for i in 0..r {
-                rhs[i] += f[i] + nm.a0 * q[i] + nm.a2 * v[i] + a[i];
+                hist[i] = q[i] + half_dt * v[i];
+                rhs[i] = f[i] + a[i] + two_over_dt * v[i] - self.omega_sq[i] * hist[i];
             }
             matvec(&self.s_inv, &rhs, &mut q_new);
+            for i in 0..r {
+                q_new[i] += hist[i];
+            }
             let mut force = [0.0; 2];
             if let (Some(op), Some(rb), Some(tr)) = (&self.contact, rub, tracker.as_mut()) {
                 let d_lin = [dot(&op.rel[0], &q_new), dot(&op.rel[1], &q_new)];
