@@ -143,3 +143,42 @@ fn generated_splits_never_share_a_build_and_are_counted() {
         }
     }
 }
+
+#[test]
+fn class_balance_per_split_follows_the_configured_weights() {
+    // Classes are drawn per recording from the scenario's weights (0.5,
+    // 0.3, 0.2), independently of the build's split, so within every split
+    // each class share must match its weight within a binomial bound (4σ).
+    let d = rubsim::dataset::DatasetScenario::load(std::path::Path::new("scenarios/default.toml"))
+        .unwrap();
+    let ratios: SplitRatios = "0.7,0.15,0.15".parse().unwrap();
+    let weights = [
+        ("healthy", 0.5),
+        ("rub_single_point", 0.3),
+        ("rub_multi_point", 0.2),
+    ];
+    let mut counts: BTreeMap<(Split, &str), f64> = BTreeMap::new();
+    let mut totals: BTreeMap<Split, f64> = BTreeMap::new();
+    for index in 0..6000u64 {
+        let draw = rubsim::dataset::draw(&d, index).unwrap();
+        let split = split_of_uniform(build_uniform(d.file.seed, draw.build), ratios);
+        *counts.entry((split, draw.class.name())).or_insert(0.0) += 1.0;
+        *totals.entry(split).or_insert(0.0) += 1.0;
+    }
+    for split in Split::ALL {
+        let n = totals[&split];
+        for (class, p) in weights {
+            let got = counts.get(&(split, class)).copied().unwrap_or(0.0);
+            let sigma = (n * p * (1.0 - p)).sqrt();
+            println!(
+                "{}: {class} {got} of {n} (expected {:.0} ± {sigma:.1})",
+                split.name(),
+                n * p
+            );
+            assert!(
+                (got - n * p).abs() < 4.0 * sigma,
+                "{split:?} {class}: {got} of {n}"
+            );
+        }
+    }
+}
