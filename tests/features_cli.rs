@@ -106,8 +106,8 @@ fn numpy_reads_the_documented_columns_and_rusts_values() {
 
     // Row order: file name, then channel; Rust's features of each row.
     let rec = rubsim::record::read(recording()).unwrap();
-    let mut expected = rows("a.mcap", &rec, None, &Settings::default()).unwrap();
-    expected.extend(rows("b.mcap", &rec, None, &Settings::default()).unwrap());
+    let mut expected = rows("a.mcap", &rec, None, &Settings::for_recordings()).unwrap();
+    expected.extend(rows("b.mcap", &rec, None, &Settings::for_recordings()).unwrap());
     let keys: Vec<String> = (expected.iter())
         .map(|r| {
             let k = &r.key;

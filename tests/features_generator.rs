@@ -127,10 +127,10 @@ fn kappa_1_6_impact_frequency_sidebands_and_band_power() {
     let kurtogram = features(&data, &dir.join("kurtogram.csv"), &[]);
     let (healthy, rub) = kurtogram.split_at(4);
 
-    // Impact frequency with the kurtogram's band: printed, not asserted.
-    // On these records the most impulsive band is the top one (12.6-12.8
-    // kHz, spectral kurtosis 3-100 even on the healthy record), which holds
-    // no rub content above the simulator's 10 kHz bandwidth.
+    // Impact frequency with the kurtogram's band. The CLI limits the search
+    // to the sensor chain's passband (0.4 fs = 10.24 kHz): above it the
+    // anti-alias transition band held impulsive remnants that won the search
+    // (12.6-12.8 kHz, f_imp = 128 Hz) even on healthy records.
     for r in &kurtogram {
         println!(
             "kurtogram band: {} {}: impact_frequency {} Hz, band {}..{} Hz, kurtosis {}",
@@ -140,6 +140,15 @@ fn kappa_1_6_impact_frequency_sidebands_and_band_power() {
             r["envelope_band_low"],
             r["envelope_band_high"],
             r["kurtogram_max_kurtosis"]
+        );
+        assert!(r["envelope_band_high"].parse::<f64>().unwrap() <= 0.4 * 25_600.0 + 1e-6);
+    }
+    for r in rub {
+        let f: f64 = r["impact_frequency"].parse().unwrap();
+        assert!(
+            (f - 240.0).abs() <= BIN_HZ,
+            "{}: kurtogram-band f_imp {f} Hz",
+            r["channel"]
         );
     }
     // With the envelope band fixed to 1-10 kHz: above the shaft and blade

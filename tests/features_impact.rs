@@ -38,7 +38,7 @@ fn kurtogram_finds_the_resonance_band() {
     for (carrier, seed) in [(6_000.0, 1), (9_300.0, 2), (2_400.0, 3)] {
         let x = impulses_in_noise(1.0 / 97.0, carrier, 2.0, seed);
         let bank = FilterBank::new(&x, FS).unwrap();
-        let k = fast_kurtogram(&bank, 6).unwrap();
+        let k = fast_kurtogram(&bank, 6, f64::INFINITY).unwrap();
         println!(
             "carrier {carrier} Hz: band {:.0}..{:.0} Hz (centre {:.0}, level {:.2}), K = {:.2}",
             k.band.low_hz,
@@ -61,7 +61,7 @@ fn impact_frequency_of_an_impulse_train_in_noise() {
     for (f_imp, seed) in [(237.3, 4), (61.87, 5), (403.21, 6)] {
         let x = impulses_in_noise(1.0 / f_imp, 4_000.0, 2.0, seed);
         let bank = FilterBank::new(&x, FS).unwrap();
-        let band = fast_kurtogram(&bank, 6).unwrap().band;
+        let band = fast_kurtogram(&bank, 6, f64::INFINITY).unwrap().band;
         let envelope = envelope_spectrum(&bank, &band, Window::Hann).unwrap();
         let search = FrequencyBand::new("search", 20.0, 1000.0, FS).unwrap();
         let estimate = impact_frequency(&envelope, &search, 5).unwrap();

@@ -210,7 +210,7 @@ fn features(repeats: usize) -> anyhow::Result<()> {
         std::fs::remove_file(&source)?;
     }
     files.sort();
-    let settings = Settings::default();
+    let settings = Settings::for_recordings();
     let table = super::features::table(&files, None, &settings)?;
     let per_recording = table.len() / files.len() * table[0].features.len();
     let mut text = String::new();

@@ -40,7 +40,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let windowing = windowing(a.per_window, a.hop)?;
     let settings = Settings {
         envelope_band: a.envelope_band.as_deref().map(envelope_band).transpose()?,
-        ..Settings::default()
+        ..Settings::for_recordings()
     };
     check_out(&a.out)?;
     let files = inputs(&a.input)?;

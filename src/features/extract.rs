@@ -66,6 +66,10 @@ pub struct Settings {
     pub envelope_band: Option<FrequencyBand>,
     /// Finest kurtogram level (2^level bands).
     pub kurtogram_max_level: u32,
+    /// Highest frequency a kurtogram band may reach, as a fraction of the
+    /// sample rate: 0.5 (Nyquist) by default; 0.4 for data behind an
+    /// anti-alias filter flat to 0.4 fs, like rubsim's sensor chain.
+    pub kurtogram_top_fraction: f64,
     /// Where to look for the impact frequency; None: with N and f1, f2 given,
     /// [N·min(f)/2, 1.5·N·max(f)], else [10 Hz, min(2 kHz, fs / (2(K+1)))].
     pub impact_search: Option<FrequencyBand>,
@@ -83,8 +87,22 @@ impl Default for Settings {
             harmonic_band_fraction: 0.05,
             envelope_band: None,
             kurtogram_max_level: 6,
+            kurtogram_top_fraction: 0.5,
             impact_search: None,
             order_half_width_hz: 1.0,
+        }
+    }
+}
+
+impl Settings {
+    /// The settings for rubsim recordings: their sensor chains are flat to
+    /// 0.4 f_out (anti-alias filter), so the kurtogram searches that
+    /// passband only; above it the filter's transition band holds
+    /// attenuated impulsive remnants that would otherwise win.
+    pub fn for_recordings() -> Settings {
+        Settings {
+            kurtogram_top_fraction: 0.4,
+            ..Settings::default()
         }
     }
 }
@@ -197,7 +215,7 @@ fn push_envelope_and_impact(
     let band = match s.envelope_band {
         Some(band) => FrequencyBand::new("envelope_band", band.low_hz, band.high_hz, fs)?,
         None => {
-            let k = fast_kurtogram(&bank, s.kurtogram_max_level)?;
+            let k = fast_kurtogram(&bank, s.kurtogram_max_level, s.kurtogram_top_fraction * fs)?;
             out.push(
                 "kurtogram_centre_frequency",
                 "Hz",

@@ -28,8 +28,11 @@ pub struct KurtogramPeak {
     pub kurtosis: f64,
 }
 
-/// Scan levels 0 ..= `max_level` of the tree over the record in `bank`.
-pub fn fast_kurtogram(bank: &FilterBank, max_level: u32) -> Result<KurtogramPeak> {
+/// Scan levels 0 ..= `max_level` of the tree over the record in `bank`,
+/// keeping only bands that end at or below `top_hz` (Hz): content above a
+/// data-acquisition passband is attenuated, not absent, and its (impulsive)
+/// remnants must not win the search.
+pub fn fast_kurtogram(bank: &FilterBank, max_level: u32, top_hz: f64) -> Result<KurtogramPeak> {
     if max_level > 20 {
         return Err(FeatureError::InvalidParameter {
             name: "kurtogram max_level",
@@ -53,6 +56,9 @@ pub fn fast_kurtogram(bank: &FilterBank, max_level: u32) -> Result<KurtogramPeak
         let width = half / bands;
         for i in 0..bands {
             let bins = i * width..(i + 1) * width;
+            if bins.end as f64 * df > top_hz * (1.0 + 1e-12) {
+                continue;
+            }
             bank.baseband(bins.clone(), &mut buffer);
             let kurtosis = complex_kurtosis(&buffer);
             if best.is_none_or(|b| kurtosis > b.kurtosis) {
