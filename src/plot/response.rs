@@ -2,6 +2,7 @@
 //! log-amplitude spectrum with a zoom panel.
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{Figure, drawing};
@@ -83,26 +84,9 @@ impl Figure for LineFigure {
             .map_err(drawing)?;
         for (i, s) in self.series.iter().enumerate() {
             let color = COLORS[i % COLORS.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().copied(),
-                    color.stroke_width(1),
-                ))
-                .map_err(drawing)?
-                .label(&s.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            line(&mut chart, s.points.iter().copied(), &s.label, color)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(drawing)?;
-        Ok(())
+        legend(&mut chart, 14)
     }
 }
 
@@ -168,26 +152,45 @@ impl Figure for SpectrumFigure {
                 .map_err(drawing)?;
             for (i, ((label, _), pts)) in self.series.iter().zip(in_range).enumerate() {
                 let color = COLORS[i % COLORS.len()];
-                chart
-                    .draw_series(LineSeries::new(
-                        pts.into_iter().map(|(f, d)| (f, d.max(y0))),
-                        color.stroke_width(1),
-                    ))
-                    .map_err(drawing)?
-                    .label(label)
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
+                line(
+                    &mut chart,
+                    pts.into_iter().map(|(f, d)| (f, d.max(y0))),
+                    label,
+                    color,
+                )?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .draw()
-                .map_err(drawing)?;
+            legend(&mut chart, 13)?;
         }
         Ok(())
     }
+}
+
+/// A chart of these figures: both axes f64.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One labelled line series.
+fn line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    points: impl Iterator<Item = (f64, f64)>,
+    label: &str,
+    color: RGBColor,
+) -> anyhow::Result<()> {
+    chart
+        .draw_series(LineSeries::new(points, color.stroke_width(1)))
+        .map_err(drawing)?
+        .label(label)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+    Ok(())
+}
+
+/// The legend box, upper right, in a font of `size` px.
+fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, size: u32) -> anyhow::Result<()> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", size))
+        .draw()
+        .map_err(drawing)
 }
