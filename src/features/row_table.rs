@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use super::feature_set::FeatureSet;
 use super::recording_rows::{FeatureRow, RowKey};
+use super::table::csv_field;
 
 /// One column of the sidecar.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -56,10 +57,10 @@ const KEY_COLUMNS: [(&str, &str, &str, &str); 7] = [
 
 fn key_values(k: &RowKey) -> [String; 7] {
     [
-        csv_text(&k.file),
-        csv_text(&k.channel),
-        csv_text(&k.class),
-        csv_text(&k.severity_grade),
+        csv_field(&k.file),
+        csv_field(&k.channel),
+        csv_field(&k.class),
+        csv_field(&k.severity_grade),
         k.window_index.to_string(),
         k.window_start_s.to_string(),
         k.window_duration_s.to_string(),
@@ -113,7 +114,7 @@ pub fn write_csv<W: Write>(mut out: W, rows: &[FeatureRow]) -> io::Result<()> {
     check_same_columns(rows).map_err(|m| io::Error::new(io::ErrorKind::InvalidInput, m))?;
     let header: Vec<String> = columns(&rows[0].features)
         .iter()
-        .map(|c| csv_text(&c.name))
+        .map(|c| csv_field(&c.name))
         .collect();
     writeln!(out, "{}", header.join(","))?;
     for row in rows {
@@ -138,13 +139,4 @@ pub fn write_columns_json<W: Write>(out: W, first: &FeatureSet) -> io::Result<()
         },
     )?;
     Ok(())
-}
-
-/// A text field, quoted if it holds a comma, quote or line break.
-fn csv_text(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
 }

@@ -80,8 +80,9 @@ fn check_columns(first: &FeatureSet, row: &FeatureSet, r: usize) -> io::Result<(
     }
 }
 
-/// Quote a header field if it holds a comma, quote or line break.
-fn csv_field(s: &str) -> String {
+/// Quote a CSV field (header or text value) if it holds a comma, quote or
+/// line break.
+pub(crate) fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
