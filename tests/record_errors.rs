@@ -90,3 +90,27 @@ fn garbage_and_truncated_files_are_errors_naming_the_file() {
     assert!(err.to_string().contains("truncated.mcap"), "{err}");
     assert!(record::read(&dir.join("absent.mcap")).is_err());
 }
+
+/// A byte flipped inside the first chunk's compressed data fails the
+/// decompression or the chunk CRC, with either selection of signals: no
+/// recording with silently wrong samples.
+#[test]
+fn a_corrupted_chunk_is_an_error_naming_the_file() {
+    let dir = scratch_dir("record_corrupt_chunk");
+    let good = dir.join("good.mcap");
+    record::write(&good, &synthetic(2)).unwrap();
+    let mut bytes = fs::read(&good).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let chunk = &summary.chunk_indexes[0];
+    let middle = (chunk.compressed_data_offset().unwrap() + chunk.compressed_size / 2) as usize;
+    bytes[middle] ^= 0x10;
+    let bad = dir.join("corrupt.mcap");
+    fs::write(&bad, &bytes).unwrap();
+    for signals in [record::Signals::All, record::Signals::Measured] {
+        let err = record::read_signals(&bad, signals).unwrap_err();
+        println!("{signals:?}: {err}");
+        let text = err.to_string();
+        assert!(text.contains("corrupt.mcap"), "{text}");
+        assert!(text.contains("CRC") || text.contains("ecompress"), "{text}");
+    }
+}

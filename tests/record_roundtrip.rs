@@ -28,6 +28,21 @@ fn round_trip_is_bit_exact() {
     assert_eq!(names, ["run.mcap"], "temporary files left behind");
 }
 
+/// Reading the measured signals only gives the same recording without its
+/// truth signals.
+#[test]
+fn measured_read_is_the_recording_without_truth() {
+    let dir = scratch_dir("record_measured_read");
+    let mut rec = synthetic(3);
+    let path = dir.join("run.mcap");
+    record::write(&path, &rec).unwrap();
+    let measured = record::read_signals(&path, record::Signals::Measured).unwrap();
+    assert!(!rec.truth.is_empty());
+    rec.truth.clear();
+    assert_eq!(measured, rec);
+    assert_eq!(float_bits(&measured), float_bits(&rec));
+}
+
 #[test]
 fn same_recording_gives_identical_bytes() {
     let dir = scratch_dir("record_determinism");

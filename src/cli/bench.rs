@@ -246,7 +246,8 @@ fn features(repeats: usize) -> anyhow::Result<()> {
     }
     let read = median_seconds(repeats, || {
         for f in &files {
-            crate::record::read(f).expect("the benchmark recordings read");
+            crate::record::read_signals(f, crate::record::Signals::Measured)
+                .expect("the benchmark recordings read");
         }
     });
     writeln!(

@@ -153,7 +153,7 @@ fn file_rows(
     windowing: Option<Windowing>,
     settings: &Settings,
 ) -> anyhow::Result<Vec<FeatureRow>> {
-    let rec = crate::record::read(path)?;
+    let rec = crate::record::read_signals(path, crate::record::Signals::Measured)?;
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())

@@ -44,7 +44,7 @@ mod validate;
 mod writer;
 
 pub use error::RecordError;
-pub use reader::read;
+pub use reader::{Signals, read, read_signals};
 pub use recording::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
 };

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use std::fs;
 use std::path::Path;
 
-use mcap::read::Options;
-use mcap::{McapError, MessageStream, Summary};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use mcap::{McapError, Summary};
 use prost::Message;
 
 use super::layout::{SCENARIO_ATTACHMENT, role};
@@ -25,12 +25,30 @@ enum Sink {
     Speed(usize),
     RubEvents,
     RubState,
-    /// Derived from a signal: not part of the recording.
-    Preview,
+    /// Not read: a preview (derived from a signal, not part of the
+    /// recording) or a truth signal that was not asked for.
+    Skip,
+}
+
+/// Which sampled signals to decode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Signals {
+    /// Accelerometer and ground-truth signals: the whole recording.
+    All,
+    /// Accelerometer signals only (what a diagnostic algorithm sees):
+    /// [`Recording::truth`] stays empty. Tach, speeds, rub events and state,
+    /// label and parameters are read as with `All`.
+    Measured,
 }
 
 /// Reads the whole recording at `path`.
 pub fn read(path: &Path) -> Result<Recording, RecordError> {
+    read_signals(path, Signals::All)
+}
+
+/// Reads the recording at `path` with the sampled signals `signals`; chunk
+/// CRCs, block continuity and counts are checked on everything decoded.
+pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordError> {
     let bytes = fs::read(path).map_err(|source| RecordError::Io {
         path: path.to_owned(),
         action: "read",
@@ -45,23 +63,27 @@ pub fn read(path: &Path) -> Result<Recording, RecordError> {
     let mut sinks = HashMap::new();
     for channel in channels {
         let info = ChannelInfo::new(path, channel)?;
-        let sink = add_channel(path, &mut rec, &info, channel)?;
+        let sink = add_channel(path, &mut rec, &info, channel, signals)?;
         sinks.insert(channel.id, (sink, info.count));
     }
     // A written rate is > 0 (validated), so 0 Hz means "no rub_state channel".
     if rec.rub_state.sample_rate_hz == 0.0 {
         return Err(format_error(path, "no rub_state channel".into()));
     }
-    let stream = MessageStream::new_with_options(&bytes, Options::ValidateChunkCrcs.into())
-        .map_err(mcap_error(path, "read messages"))?;
-    for message in stream {
-        let message = message.map_err(mcap_error(path, "read messages"))?;
-        let topic = &message.channel.topic;
+    for_each_message(&bytes, |id, data| {
         let (sink, _) = sinks
-            .get(&message.channel.id)
-            .ok_or_else(|| format_error(path, format!("{topic}: channel not in summary")))?;
-        add_message(path, &mut rec, *sink, topic, &message.data)?;
-    }
+            .get(&id)
+            .ok_or_else(|| format_error(path, format!("channel {id}: not in summary")))?;
+        if !matches!(sink, Sink::Skip) {
+            let topic = &summary.channels[&id].topic;
+            add_message(path, &mut rec, *sink, topic, data)?;
+        }
+        Ok(())
+    })
+    .map_err(|e| match e {
+        Visit::Mcap(source) => mcap_error(path, "read messages")(source),
+        Visit::Sink(e) => e,
+    })?;
     for channel in summary.channels.values() {
         let (sink, declared) = sinks[&channel.id];
         if let Some(found) = len(&rec, sink).filter(|&found| found != declared) {
@@ -114,6 +136,7 @@ fn add_channel(
     rec: &mut Recording,
     info: &ChannelInfo,
     channel: &mcap::Channel,
+    signals: Signals,
 ) -> Result<Sink, RecordError> {
     let signal = || -> Result<Signal, RecordError> {
         Ok(Signal {
@@ -129,6 +152,7 @@ fn add_channel(
             rec.accel.push(signal()?);
             Sink::Accel(rec.accel.len() - 1)
         }
+        role::TRUTH if signals == Signals::Measured => Sink::Skip,
         role::TRUTH => {
             rec.truth.push(signal()?);
             Sink::Truth(rec.truth.len() - 1)
@@ -153,7 +177,7 @@ fn add_channel(
             rec.rub_state.sample_rate_hz = info.rate(path)?;
             Sink::RubState
         }
-        role::PREVIEW => Sink::Preview,
+        role::PREVIEW => Sink::Skip,
         other => {
             return Err(format_error(
                 path,
@@ -215,12 +239,12 @@ fn add_message(
             contiguous(block.first_sample, flags.len())?;
             flags.extend(block.in_contact.iter().map(|&b| b != 0));
         }
-        Sink::Preview => {}
+        Sink::Skip => {}
     }
     Ok(())
 }
 
-/// Values read so far into the series of `sink` (`None` for previews).
+/// Values read so far into the series of `sink` (`None` if skipped).
 fn len(rec: &Recording, sink: Sink) -> Option<usize> {
     Some(match sink {
         Sink::Accel(i) => rec.accel[i].samples.len(),
@@ -229,7 +253,7 @@ fn len(rec: &Recording, sink: Sink) -> Option<usize> {
         Sink::Speed(i) => rec.speeds[i].rpm.len(),
         Sink::RubEvents => rec.rub_events.len(),
         Sink::RubState => rec.rub_state.in_contact.len(),
-        Sink::Preview => return None,
+        Sink::Skip => return None,
     })
 }
 
@@ -247,4 +271,56 @@ fn mcap_error<'a>(path: &'a Path, action: &'static str) -> impl Fn(McapError) ->
         action,
         source,
     }
+}
+
+/// Why [`for_each_message`] stopped.
+enum Visit {
+    Mcap(McapError),
+    Sink(RecordError),
+}
+
+impl From<McapError> for Visit {
+    fn from(e: McapError) -> Self {
+        Visit::Mcap(e)
+    }
+}
+
+impl From<RecordError> for Visit {
+    fn from(e: RecordError) -> Self {
+        Visit::Sink(e)
+    }
+}
+
+/// Calls `f(channel id, message data)` for every message of the MCAP file
+/// in `bytes`, in file order. Each chunk is decompressed whole and its CRC
+/// checked before any of its messages is passed on (mcap's "prevalidate"
+/// option: one bulk decompression per chunk instead of a streamed one per
+/// record, which cost most of the read time with 20 000 small preview
+/// messages per file).
+fn for_each_message(
+    bytes: &[u8],
+    mut f: impl FnMut(u16, &[u8]) -> Result<(), RecordError>,
+) -> Result<(), Visit> {
+    let options = LinearReaderOptions::default().with_prevalidate_chunk_crcs(true);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut rest = bytes;
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { opcode, data } if opcode == mcap::records::op::MESSAGE => {
+                if let mcap::records::Record::Message { header, data } =
+                    mcap::parse_record(opcode, data)?
+                {
+                    f(header.channel_id, &data)?;
+                }
+            }
+            LinearReadEvent::Record { .. } => {}
+        }
+    }
+    Ok(())
 }
