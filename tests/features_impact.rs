@@ -62,7 +62,7 @@ fn impact_frequency_of_an_impulse_train_in_noise() {
         let x = impulses_in_noise(1.0 / f_imp, 4_000.0, 2.0, seed);
         let bank = FilterBank::new(&x, FS).unwrap();
         let band = fast_kurtogram(&bank, 6, f64::INFINITY).unwrap().band;
-        let envelope = envelope_spectrum(&bank, &band, Window::Hann).unwrap();
+        let envelope = envelope_spectrum(&bank, &band, Window::Hann, 5.0 * 1_010.0).unwrap();
         let search = FrequencyBand::new("search", 20.0, 1000.0, FS).unwrap();
         let estimate = impact_frequency(&envelope, &search, 5).unwrap();
         let rel = estimate.frequency_hz / f_imp - 1.0;
@@ -71,5 +71,48 @@ fn impact_frequency_of_an_impulse_train_in_noise() {
             estimate.frequency_hz
         );
         assert!(rel.abs() < 1e-3);
+    }
+}
+
+/// The envelope computed at a reduced rate is the full-rate envelope at
+/// every 2^j-th sample (same band, same bins: equal to rounding), and its
+/// spectrum's impact lines match the full-rate spectrum's: they differ only
+/// by the |x_a| content between the reduced and the full Nyquist frequency
+/// that folds back (the squared envelope itself has none there).
+#[test]
+fn reduced_rate_envelope_is_the_full_rate_envelope_subsampled() {
+    let x = impulses_in_noise(1.0 / 237.3, 6_000.0, 2.0, 7);
+    let bank = FilterBank::new(&x, FS).unwrap();
+    let band = fast_kurtogram(&bank, 6, f64::INFINITY).unwrap().band;
+    let (full, full_rate) = bank.envelope(&band, 0.5 * FS);
+    let (reduced, rate) = bank.envelope(&band, 2_500.0);
+    assert_eq!(full_rate, FS);
+    let stride = full.len() / reduced.len();
+    println!(
+        "band {:.0}..{:.0} Hz: envelope at {rate} Hz (stride {stride})",
+        band.low_hz, band.high_hz
+    );
+    assert!(rate >= 5_000.0 && rate >= 2.0 * band.width_hz() && stride >= 2);
+    let scale = full.iter().cloned().fold(0.0, f64::max);
+    let worst = (reduced.iter().enumerate())
+        .map(|(i, e)| (e - full[i * stride]).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "largest sample difference {:.2e} of the peak",
+        worst / scale
+    );
+    assert!(worst < 1e-12 * scale);
+
+    let full = envelope_spectrum(&bank, &band, Window::Hann, 0.5 * FS).unwrap();
+    let reduced = envelope_spectrum(&bank, &band, Window::Hann, 2_500.0).unwrap();
+    for k in 1..=4 {
+        let line = FrequencyBand::centred("line", k as f64 * 237.3, 3.0, FS).unwrap();
+        let (a, b) = (full.peak(&line), reduced.peak(&line));
+        let rel = b.amplitude / a.amplitude - 1.0;
+        println!(
+            "k = {k}: {:.4} vs {:.4} Hz, amplitude {rel:+.2e}",
+            a.frequency_hz, b.frequency_hz
+        );
+        assert!(rel.abs() < 2e-3 && (a.frequency_hz - b.frequency_hz).abs() < 2e-3);
     }
 }

@@ -249,11 +249,15 @@ fn push_envelope_and_impact(
         "upper edge of the envelope band-pass",
         band.high_hz,
     );
-    let envelope = envelope_spectrum(&bank, &band, s.window)?;
     let search = match s.impact_search {
         Some(b) => FrequencyBand::new("impact_search", b.low_hz, b.high_hz, fs)?,
         None => default_impact_search(fs, ctx)?,
     };
+    // Every harmonic band read below, with the refinement's ± 2 bins.
+    let df = bank.resolution_hz();
+    let top_hz =
+        s.harmonics as f64 * (1.0 + s.harmonic_band_fraction) * (search.high_hz + 2.0 * df);
+    let envelope = envelope_spectrum(&bank, &band, s.window, top_hz + 2.0 * df)?;
     let impact = impact_frequency(&envelope, &search, s.harmonics)?;
     let f = impact.frequency_hz;
     out.push(
@@ -280,8 +284,8 @@ fn push_envelope_and_impact(
         }
     }
     let half_width = s.harmonic_band_fraction * f;
-    let lines = harmonic_lines(spectrum, fs, f, s.harmonics, half_width)?;
-    let envelope_lines = harmonic_lines(&envelope, fs, f, s.harmonics, half_width)?;
+    let lines = harmonic_lines(spectrum, f, s.harmonics, half_width)?;
+    let envelope_lines = harmonic_lines(&envelope, f, s.harmonics, half_width)?;
     for (line, env) in lines.iter().zip(&envelope_lines) {
         let k = line.order;
         out.push(

@@ -10,7 +10,7 @@ use std::ops::Range;
 use rustfft::num_complex::Complex;
 
 use super::error::{Result, check_positive, check_signal};
-use super::fft::{complex_inverse, real_spectrum};
+use super::fft::{inverse_in_place, real_spectrum};
 use super::spectrum::{FrequencyBand, bin_range, sides};
 
 /// The FFT of a mean-removed record, ready to be cut into bands.
@@ -61,18 +61,30 @@ impl FilterBank {
     }
 
     /// Hilbert envelope |x_a(t)| (signal unit) of the record band-passed to
-    /// `band`, at the full sample rate.
-    pub fn envelope(&self, band: &FrequencyBand) -> Vec<f64> {
-        let mut analytic = vec![Complex::new(0.0, 0.0); self.len];
-        for k in bin_range(band, self.resolution_hz(), self.bins.len()) {
-            analytic[k] = self.bins[k] * sides(k, self.len);
+    /// `band`, and its sample rate (Hz): the record's rate divided by the
+    /// largest power of two that keeps the rate above both 2 ×
+    /// `max_frequency_hz` and twice the band's width. The band is shifted to
+    /// baseband first (|x_a| does not change), so its inverse FFT can be that
+    /// short; the samples are exactly every 2^j-th full-rate sample, and the
+    /// squared envelope, band-limited to the band's width, is not aliased.
+    pub fn envelope(&self, band: &FrequencyBand, max_frequency_hz: f64) -> (Vec<f64>, f64) {
+        let bins = bin_range(band, self.resolution_hz(), self.bins.len());
+        let needed = (2 * bins.len()).max((2.0 * max_frequency_hz / self.resolution_hz()) as usize);
+        let mut len = self.len;
+        while len.is_multiple_of(2) && len / 2 > needed {
+            len /= 2;
         }
-        complex_inverse(self.len).process(&mut analytic);
+        let mut analytic = vec![Complex::new(0.0, 0.0); len];
+        for (z, k) in analytic.iter_mut().zip(bins) {
+            *z = self.bins[k] * sides(k, self.len);
+        }
+        inverse_in_place(&mut analytic);
         let scale = 1.0 / self.len as f64;
-        analytic
+        let envelope = analytic
             .iter()
             .map(|z| z.norm_sqr().sqrt() * scale)
-            .collect()
+            .collect();
+        (envelope, len as f64 * self.resolution_hz())
     }
 
     /// The band of `bins` as a complex baseband signal (unscaled), written
@@ -84,7 +96,7 @@ impl FilterBank {
         out.clear();
         out.extend_from_slice(&self.bins[bins]);
         out.resize(len, Complex::new(0.0, 0.0));
-        complex_inverse(len).process(out);
+        inverse_in_place(out);
     }
 }
 

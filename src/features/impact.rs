@@ -78,10 +78,9 @@ pub fn impact_frequency(
 
 /// Lines at k · `fundamental_hz`, k = 1 ..= `harmonics`, each the largest
 /// within ± `half_width_hz`, with the band power there. Every band must lie
-/// below the Nyquist frequency of `sample_rate_hz`.
+/// below the spectrum's Nyquist frequency.
 pub fn harmonic_lines(
     spectrum: &Spectrum,
-    sample_rate_hz: f64,
     fundamental_hz: f64,
     harmonics: usize,
     half_width_hz: f64,
@@ -93,7 +92,7 @@ pub fn harmonic_lines(
                 &format!("band around harmonic {order} of {fundamental_hz} Hz"),
                 order as f64 * fundamental_hz,
                 half_width_hz,
-                sample_rate_hz,
+                spectrum.sample_rate_hz(),
             )?;
             Ok(HarmonicLine {
                 order,

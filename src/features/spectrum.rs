@@ -134,6 +134,11 @@ impl Spectrum {
         self.resolution_hz
     }
 
+    /// Sample rate (Hz) of the record it was computed from.
+    pub fn sample_rate_hz(&self) -> f64 {
+        self.resolution_hz * self.len as f64
+    }
+
     pub fn window(&self) -> Window {
         self.window
     }
