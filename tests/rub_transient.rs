@@ -357,3 +357,29 @@ fn blow_up_is_reported_not_written() {
         ),
     }
 }
+
+/// Between the paper's kc = 4e7 (steady) and 2e8 (divergent), kc = 1e8 with
+/// μ = 0.3 is a friction-driven self-excited vibration at ≈ 1154 Hz that
+/// grows slowly (its line: 24, 33, 63, 227 m/s² after 0.5, 1, 2, 4 s of
+/// settling) and blows up near 9 s: it must be refused as growing, not
+/// written. The paper's case itself is steady (every written output within
+/// the 5 % limit) and so is kc = 1e8 without friction.
+#[test]
+fn a_growing_rub_response_is_refused() {
+    let mut s = load("paper_fig10_rub_k1.6");
+    s.integration.output_rate_hz = 5000.0;
+    s.rub.as_mut().unwrap().law.stiffness = 1e8;
+    match simulate(&s) {
+        Err(e @ SimError::SelfExcited { growth, limit, .. }) => {
+            println!("{e}");
+            assert!(growth > 2.0 && limit == 1.05, "{e}");
+            assert!(e.to_string().contains("paper_fig10_rub_k1.6"));
+        }
+        other => panic!(
+            "kc = 1e8, μ = 0.3: expected a growing response, got {:?}",
+            other.map(|r| r.events.len())
+        ),
+    }
+    s.rub.as_mut().unwrap().law.friction = 0.0;
+    assert!(simulate(&s).is_ok());
+}

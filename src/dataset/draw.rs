@@ -53,6 +53,8 @@ pub struct Draw {
     pub build: u64,
     /// Health class.
     pub class: Class,
+    /// Which fault draw this is: 0 first, k ≥ 1 the k-th redraw.
+    pub fault_draw: u64,
     /// Every sampled parameter, flat, units in the names.
     pub parameters: BTreeMap<String, String>,
     /// The simulation scenario.
@@ -67,8 +69,14 @@ pub struct Draw {
     pub chains: Vec<crate::sensor::SensorSpec>,
 }
 
-/// Draws recording `index` of a dataset scenario.
+/// Draws recording `index` of a dataset scenario (its first fault draw).
 pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
+    draw_attempt(d, index, 0)
+}
+
+/// Draws recording `index` with fault draw `fault_draw` (0 first): the
+/// build, class and noise stay, only the fault parameters change.
+pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<Draw, InputError> {
     let f = &d.file;
     let build = index / f.recordings_per_build;
     let mut params = BTreeMap::new();
@@ -115,7 +123,10 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
         })
         .collect();
     let class = draw_class(f, index);
-    let mut fault = rng(f.seed, Stream::Fault, index);
+    let mut fault = match fault_draw {
+        0 => rng(f.seed, Stream::Fault, index),
+        k => rng(f.seed, Stream::FaultRedraw(k), index),
+    };
     let r = &f.rub;
     let rub = match class {
         Class::Healthy => None,
@@ -176,6 +187,7 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
             duration: g.duration,
             output_rate_hz: g.output_rate_hz,
             basis_cutoff_hz: None,
+            max_rms_growth: g.max_rms_growth,
         },
         outputs: probes(d),
     };
@@ -207,6 +219,7 @@ pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
         index,
         build,
         class,
+        fault_draw,
         parameters: params,
         scenario,
         sensor_seeds: (0..f.sensors.len() as u64)

@@ -13,6 +13,6 @@ pub mod scenario;
 pub mod seeds;
 pub mod split;
 
-pub use draw::{Class, Draw, draw};
+pub use draw::{Class, Draw, draw, draw_attempt};
 pub use recorder::{record, record_to, severity_grade};
 pub use scenario::DatasetScenario;

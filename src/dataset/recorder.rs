@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use super::draw::{Class, Draw, draw};
+use super::draw::{Class, Draw, draw_attempt};
 use super::scenario::{DatasetScenario, Orientation};
 use crate::record::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
@@ -14,7 +14,7 @@ use crate::record::{
 use crate::sensor::{acquire_seeded, tach_pulses};
 use crate::sim::output::output_decimator;
 use crate::sim::scenario::{Direction, Quantity};
-use crate::sim::{ContactEvent, run_raw};
+use crate::sim::{ContactEvent, RawOutput, SimError, run_raw};
 
 /// Simulated time kept before the recording for the filters to settle
 /// (s): 50 ms, far beyond the anti-alias filters' half-lengths (~1 ms).
@@ -22,13 +22,15 @@ const PAD_S: f64 = 0.05;
 /// Sample rate of the rotor-speed series (Hz).
 const SPEED_RATE_HZ: f64 = 10.0;
 
+/// Fault draws tried per recording before the run fails.
+const MAX_FAULT_DRAWS: u64 = 8;
+
 /// Draws, simulates and assembles recording `index`.
 pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
-    let dr = draw(d, index)?;
-    let s = &dr.scenario;
-    let fs = s.integration.output_rate_hz;
+    let fs = d.file.integration.output_rate_hz;
     let pad_samples = (PAD_S * fs).round() as usize;
-    let raw = run_raw(s, pad_samples as f64 / fs, false)?;
+    let (dr, raw) = simulate_steady(d, index, pad_samples as f64 / fs)?;
+    let s = &dr.scenario;
     let fs_in = 1.0 / raw.plan.time_step;
     let n = (s.integration.duration * fs).round() as usize;
     let keep = |x: Vec<f64>| -> Vec<f32> {
@@ -165,6 +167,32 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
     })
 }
 
+/// The draw of recording `index` and its response. A rub draw whose
+/// response grows (a friction-driven self-excited vibration) or diverges is
+/// no steady state: its fault parameters are drawn again from the next
+/// redraw stream, deterministically, so the dataset holds steady responses
+/// only (its fault distribution is the configured one conditioned on that;
+/// the label's `fault_draw` says which draw was kept).
+fn simulate_steady(d: &DatasetScenario, index: u64, pad: f64) -> anyhow::Result<(Draw, RawOutput)> {
+    let mut last = None;
+    for attempt in 0..MAX_FAULT_DRAWS {
+        let dr = draw_attempt(d, index, attempt)?;
+        match run_raw(&dr.scenario, pad, false) {
+            Err(e @ (SimError::SelfExcited { .. } | SimError::BlowUp { .. }))
+                if dr.class != Class::Healthy =>
+            {
+                last = Some(e);
+            }
+            result => return Ok((dr, result?)),
+        }
+    }
+    let last = last.map_or(String::new(), |e| e.to_string());
+    anyhow::bail!(
+        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady response \
+         (the last: {last}); narrow the rub stiffness or friction ranges"
+    )
+}
+
 /// Draws, simulates and writes recording `index` to `out`.
 pub fn record_to(d: &DatasetScenario, index: u64, out: &Path) -> anyhow::Result<Recording> {
     let rec = record(d, index)?;
@@ -226,6 +254,7 @@ fn label(
         format!("{}", events.len() as f64 / revolutions),
     );
     l.insert("index".into(), dr.index.to_string());
+    l.insert("fault_draw".into(), dr.fault_draw.to_string());
     l.insert("build".into(), dr.build.to_string());
     l.insert("rubsim_version".into(), env!("CARGO_PKG_VERSION").into());
     for (k, v) in &dr.parameters {

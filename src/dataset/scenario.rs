@@ -133,6 +133,10 @@ pub struct IntegrationDraw {
     pub bandwidth_hz: f64,
     /// Internal steps per blade passage through the narrowest dent.
     pub steps_per_dent: usize,
+    /// Largest RMS growth of the rub response over the recording (1); a
+    /// fault draw beyond it is redrawn (see `recorder`).
+    #[serde(default = "crate::sim::scenario::default_max_rms_growth")]
+    pub max_rms_growth: f64,
 }
 
 impl Default for IntegrationDraw {
@@ -143,6 +147,7 @@ impl Default for IntegrationDraw {
             output_rate_hz: 25600.0,
             bandwidth_hz: 10000.0,
             steps_per_dent: 64,
+            max_rms_growth: crate::sim::scenario::default_max_rms_growth(),
         }
     }
 }
@@ -308,6 +313,13 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
     c.positive("integration.duration", g.duration, "s")?;
     c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
     c.positive("integration.bandwidth_hz", g.bandwidth_hz, "Hz")?;
+    c.within(
+        "integration.max_rms_growth",
+        g.max_rms_growth,
+        1.0,
+        f64::MAX,
+        "a finite number ≥ 1",
+    )?;
     if g.output_rate_hz < 2.0 * g.bandwidth_hz {
         return Err(c.fail(
             "integration.output_rate_hz",

@@ -15,6 +15,9 @@ pub enum Stream {
     Class,
     /// Fault parameters of one recording.
     Fault,
+    /// Fault parameters of one recording, drawn again (attempt ≥ 1) after
+    /// a draw whose response grew or diverged.
+    FaultRedraw(u64),
     /// A sensor channel of a build (its sensitivity).
     Sensor(u64),
     /// The noise of a sensor channel in one recording.
@@ -40,6 +43,7 @@ pub fn seed(dataset_seed: u64, stream: Stream, which: u64) -> u64 {
         Stream::Sensor(k) => 0x1000 + k,
         Stream::Tach(k) => 0x2000 + k,
         Stream::Noise(k) => 0x3000 + k,
+        Stream::FaultRedraw(k) => 0x4000 + k,
     };
     mix(mix(mix(dataset_seed) ^ tag) ^ which)
 }

@@ -116,6 +116,17 @@ pub struct RawOutput {
     pub max_newton_iterations: usize,
 }
 
+/// RMS of the last quarter of `series` over that of its first quarter: 1
+/// for a steady (periodic or quasi-periodic) response over many periods,
+/// > 1 for a growing one; None for a series too short or zero at first.
+fn rms_growth(series: &[f64]) -> Option<f64> {
+    let quarter = series.len() / 4;
+    let mean_square = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+    let first = mean_square(&series[..quarter]);
+    let last = mean_square(&series[series.len() - quarter..]);
+    (quarter > 0 && first > 0.0).then(|| (last / first).sqrt())
+}
+
 /// Row-major dense r × r matrix–vector product y = A x.
 fn matvec(a: &[f64], x: &[f64], y: &mut [f64]) {
     let r = x.len();
@@ -345,6 +356,20 @@ impl<'a> Integrator<'a> {
                     e.push(kinetic + strain + tracker.as_ref().map_or(0.0, |tr| tr.potential(rub)));
                 }
             }
+        }
+        // A linear, damped run cannot grow; a rub run can (friction feeds
+        // energy into a mode): every written probe must be steady.
+        let limit = self.scenario.integration.max_rms_growth;
+        let growth = (out.probes.iter())
+            .filter(|_| rub.is_some())
+            .filter_map(|p| rms_growth(p))
+            .fold(None, |m: Option<f64>, g| Some(m.map_or(g, |m| m.max(g))));
+        if let Some(ratio) = growth.filter(|&r| r > limit) {
+            return Err(SimError::SelfExcited {
+                scenario: self.scenario.name.clone(),
+                growth: ratio,
+                limit,
+            });
         }
         if let Some(tr) = tracker {
             out.events = tr.finish(self.scenario.integration.duration);

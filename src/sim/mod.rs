@@ -28,6 +28,18 @@ pub enum SimError {
         /// What went out of bounds.
         detail: String,
     },
+    /// The rub response grows: a self-excited vibration, not a steady state.
+    #[error(
+        "scenario {scenario}: the rub response is growing (RMS of an output over the last quarter of the recording {growth:.3} × the first, limit integration.max_rms_growth = {limit}): a friction-driven self-excited vibration, not a steady state; nothing was written"
+    )]
+    SelfExcited {
+        /// Scenario name.
+        scenario: String,
+        /// Largest RMS ratio of any output, last quarter over first (1).
+        growth: f64,
+        /// The allowed ratio (1).
+        limit: f64,
+    },
     /// The resampling filter could not be built for the output rate.
     #[error("resampling to the output rate: {0}")]
     Resampling(String),

@@ -130,8 +130,19 @@ pub struct IntegrationSpec {
     /// 1.2 × the output Nyquist frequency.
     #[serde(default)]
     pub basis_cutoff_hz: Option<f64>,
+    /// Largest ratio allowed between the RMS of any output over the last
+    /// and over the first quarter of the recording (1): beyond it the rub
+    /// response is growing (a friction-driven self-excited vibration) and
+    /// the run is refused, not written.
+    #[serde(default = "default_max_rms_growth")]
+    pub max_rms_growth: f64,
 }
 
+/// Default of `integration.max_rms_growth` (1): 5 %, far above the
+/// window-to-window RMS scatter of a steady rub response.
+pub(crate) fn default_max_rms_growth() -> f64 {
+    1.05
+}
 fn default_steps_per_dent() -> usize {
     64
 }
@@ -154,6 +165,7 @@ impl Default for IntegrationSpec {
             duration: default_duration(),
             output_rate_hz: default_output_rate(),
             basis_cutoff_hz: None,
+            max_rms_growth: default_max_rms_growth(),
         }
     }
 }
@@ -348,6 +360,13 @@ impl Scenario {
         if let Some(f) = g.basis_cutoff_hz {
             c.positive("integration.basis_cutoff_hz", f, "Hz")?;
         }
+        c.within(
+            "integration.max_rms_growth",
+            g.max_rms_growth,
+            1.0,
+            f64::MAX,
+            "a finite number ≥ 1",
+        )?;
         let outputs = if file.outputs.is_empty() {
             default_probes(rub.as_ref())
         } else {

@@ -1,0 +1,91 @@
+//! A rub draw whose response diverges or grows is not written: its fault
+//! parameters are drawn again (deterministically), and a dataset that keeps
+//! drawing such responses fails naming the recording.
+
+mod dataset_support;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use dataset_support::scratch_dir;
+use rubsim::dataset::{DatasetScenario, draw_attempt, record};
+
+/// `scenarios/default.toml` at the paper's Fig. 17 point (Ω1 = 2400 rpm,
+/// κ = 1.6, e1 = 0.1 mm, D = 7.5 mm, one 5° dent of A = 10 mm, kc = 2e8,
+/// ce = 0.9), rub classes only, with friction `friction` (TOML value).
+/// With μ = 0.3 this point is a friction-driven divergent whirl (blow-up at
+/// t ≈ 1.35 s, docs/simulation.md); with μ = 0 it is steady.
+fn fig17_scenario(dir: &Path, friction: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = fs::read_to_string(root.join("scenarios/default.toml")).unwrap();
+    let mut disk = "";
+    let lines: Vec<String> = (text.lines())
+        .map(|l| {
+            let key = l.split('=').next().unwrap_or("").trim();
+            if l.starts_with("disk =") {
+                disk = if l.contains("disk4") {
+                    "disk4"
+                } else {
+                    "disk3"
+                };
+            }
+            let value = match key {
+                "healthy" => "0.0",
+                "rub_multi_point" => "0.0",
+                "speed_rpm" => "2400.0",
+                "ratio" => "1.6",
+                "eccentricity" if disk == "disk4" => "1.0e-4",
+                "eccentricity" => "3.0e-4",
+                "phase_deg" => "0.0",
+                "clearance" => "7.5e-3",
+                "stiffness" => "2.0e8",
+                "restitution" => "0.9",
+                "friction" => friction,
+                "dent_centre_deg" => "90.0",
+                "dent_half_width_deg" => "5.0",
+                "dent_depth_ratio" => "1.3333333333333333",
+                _ => return l.to_string(),
+            };
+            format!("{key} = {value}")
+        })
+        .collect();
+    let path = dir.join("fig17.toml");
+    fs::write(&path, lines.join("\n")).unwrap();
+    path
+}
+
+#[test]
+fn a_diverging_rub_draw_is_drawn_again() {
+    let dir = scratch_dir("dataset_redraw");
+    let path = fig17_scenario(
+        &dir,
+        "{ choice = { values = [0.3, 0.0], weights = [1.0, 1.0] } }",
+    );
+    let d = DatasetScenario::load(&path).unwrap();
+    let friction = |index: u64, attempt: u64| -> f64 {
+        let dr = draw_attempt(&d, index, attempt).unwrap();
+        dr.parameters["rub.friction"].parse().unwrap()
+    };
+    // The first index whose first fault draw has μ = 0.3.
+    let index = (0..32).find(|&i| friction(i, 0) == 0.3).unwrap();
+    let kept = (0..8).find(|&a| friction(index, a) == 0.0).unwrap();
+    let rec = record(&d, index).unwrap();
+    println!("index {index}: fault draw {kept} kept ({:?})", rec.label);
+    assert_eq!(rec.label["fault_draw"], kept.to_string());
+    assert_eq!(rec.parameters["rub.friction"], "0");
+    assert!(kept >= 1);
+}
+
+#[test]
+fn a_rub_that_always_diverges_fails_naming_the_recording() {
+    let dir = scratch_dir("dataset_redraw_fails");
+    let path = fig17_scenario(&dir, "0.3");
+    let d = DatasetScenario::load(&path).unwrap();
+    let err = record(&d, 3).unwrap_err().to_string();
+    println!("{err}");
+    assert!(
+        err.contains("recording 3") && err.contains("8 fault draws"),
+        "{err}"
+    );
+    assert!(err.contains("blow-up") || err.contains("growing"), "{err}");
+}
