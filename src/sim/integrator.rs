@@ -360,10 +360,12 @@ impl<'a> Integrator<'a> {
         // A linear, damped run cannot grow; a rub run can (friction feeds
         // energy into a mode): every written probe must be steady.
         let limit = self.scenario.integration.max_rms_growth;
-        let growth = (out.probes.iter())
-            .filter(|_| rub.is_some())
-            .filter_map(|p| rms_growth(p))
-            .fold(None, |m: Option<f64>, g| Some(m.map_or(g, |m| m.max(g))));
+        let growth = rub.and_then(|_| {
+            out.probes
+                .iter()
+                .filter_map(|p| rms_growth(p))
+                .reduce(f64::max)
+        });
         if let Some(ratio) = growth.filter(|&r| r > limit) {
             return Err(SimError::SelfExcited {
                 scenario: self.scenario.name.clone(),
