@@ -89,3 +89,23 @@ fn a_rub_that_always_diverges_fails_naming_the_recording() {
     );
     assert!(err.contains("blow-up") || err.contains("growing"), "{err}");
 }
+
+/// Recording 17 of the default scenario first draws three deep dents at a
+/// soft kc (2.99e7 N/m^1.5, μ = 0.15): the rotor ends in permanent contact
+/// with a 58 mm penetration and 432 kN peak force for a 7.1 mm clearance —
+/// far outside the local contact law. It is drawn again; the kept draw
+/// penetrates less than its clearance D.
+#[test]
+fn a_penetration_deeper_than_the_clearance_is_drawn_again() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
+    let rec = record(&d, 17).unwrap();
+    let label = |k: &str| -> f64 { rec.label[k].parse().unwrap() };
+    let (penetration, clearance) = (label("peak_penetration_m"), label("param.rub.clearance_m"));
+    println!(
+        "fault draw {}: penetration {penetration:.3e} m, D = {clearance:.3e} m",
+        rec.label["fault_draw"]
+    );
+    assert_ne!(rec.label["fault_draw"], "0");
+    assert!(penetration > 0.0 && penetration <= clearance);
+}

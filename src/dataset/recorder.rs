@@ -167,30 +167,51 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
     })
 }
 
-/// The draw of recording `index` and its response. A rub draw whose
-/// response grows (a friction-driven self-excited vibration) or diverges is
-/// no steady state: its fault parameters are drawn again from the next
-/// redraw stream, deterministically, so the dataset holds steady responses
-/// only (its fault distribution is the configured one conditioned on that;
-/// the label's `fault_draw` says which draw was kept).
+/// The draw of recording `index` and its response. A rub draw that is no
+/// steady, valid contact — its response diverges or grows (a friction-driven
+/// self-excited vibration), or a blade penetrates deeper than
+/// `rub.max_penetration_ratio` × D — has its fault parameters drawn again
+/// from the next redraw stream, deterministically, so the dataset holds
+/// steady responses only (its fault distribution is the configured one
+/// conditioned on that; the label's `fault_draw` says which draw was kept).
 fn simulate_steady(d: &DatasetScenario, index: u64, pad: f64) -> anyhow::Result<(Draw, RawOutput)> {
-    let mut last = None;
+    let mut last = String::new();
     for attempt in 0..MAX_FAULT_DRAWS {
         let dr = draw_attempt(d, index, attempt)?;
-        match run_raw(&dr.scenario, pad, false) {
+        last = match run_raw(&dr.scenario, pad, false) {
             Err(e @ (SimError::SelfExcited { .. } | SimError::BlowUp { .. }))
                 if dr.class != Class::Healthy =>
             {
-                last = Some(e);
+                e.to_string()
             }
-            result => return Ok((dr, result?)),
-        }
+            result => {
+                let raw = result?;
+                match too_deep(d, &dr, &raw.events) {
+                    Some(why) => why,
+                    None => return Ok((dr, raw)),
+                }
+            }
+        };
     }
-    let last = last.map_or(String::new(), |e| e.to_string());
     anyhow::bail!(
-        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady response \
-         (the last: {last}); narrow the rub stiffness or friction ranges"
+        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady, valid rub \
+         response (the last: {last}); narrow the rub stiffness, friction or dent depth ranges"
     )
+}
+
+/// Why the contact of `dr` is too deep for its clearance, if it is.
+fn too_deep(d: &DatasetScenario, dr: &Draw, events: &[ContactEvent]) -> Option<String> {
+    let clearance = dr.scenario.rub.as_ref()?.clearance.nominal;
+    let ratio = d.file.rub.max_penetration_ratio;
+    let deepest = events
+        .iter()
+        .map(|e| e.peak_penetration_m)
+        .fold(0.0, f64::max);
+    (deepest > ratio * clearance).then(|| {
+        format!(
+            "peak penetration {deepest:.3e} m > rub.max_penetration_ratio = {ratio} × D = {clearance:.3e} m"
+        )
+    })
 }
 
 /// Draws, simulates and writes recording `index` to `out`.

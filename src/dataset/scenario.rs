@@ -112,10 +112,20 @@ pub struct RubDraw {
     /// Dent profile.
     #[serde(default = "cosine")]
     pub dent_profile: DentProfile,
+    /// Largest peak penetration a rub draw may reach, as a fraction of its
+    /// clearance D (1): deeper, the blade tip has crossed more than the
+    /// whole nominal gap, far outside a local contact law (Hunt–Crossley);
+    /// such a draw is drawn again (see `recorder`).
+    #[serde(default = "one")]
+    pub max_penetration_ratio: f64,
 }
 
 fn cosine() -> DentProfile {
     DentProfile::Cosine
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 /// Time grid (fixed values).
@@ -308,6 +318,7 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         .check(&c, "rub.dent_depth_ratio", 0.0, 100.0, "0 ≤ A/D ≤ 100")?;
     r.multi_point_dents
         .check(&c, "rub.multi_point_dents", 2.0, 16.0, "2 to 16 dents")?;
+    c.positive("rub.max_penetration_ratio", r.max_penetration_ratio, "× D")?;
     let g = &f.integration;
     c.non_negative("integration.settle", g.settle, "s")?;
     c.positive("integration.duration", g.duration, "s")?;
