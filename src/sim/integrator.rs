@@ -14,12 +14,12 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::DMatrix;
+use nalgebra::{Complex, DMatrix};
 
 use super::SimError;
 use super::events::ContactTracker;
 use super::scenario::{Quantity, Rub, Scenario};
-use super::steady::steady_state;
+use super::steady::{harmonics, steady_state};
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
 use crate::rub::BladeForce;
@@ -260,9 +260,12 @@ impl<'a> Integrator<'a> {
         let r = self.reduced.size();
         let dt = self.plan.time_step;
         let nm = self.newmark;
-        let (mut q, mut v, mut a) = steady_state(self.scenario, self.reduced, self.plan.start);
         let first_step = ((record_from - self.plan.start) / dt).round().max(1.0) as usize - 1;
         let kept = self.plan.steps - first_step;
+        if self.contact.is_none() && !track_energy {
+            return Ok(self.linear_steady_state(first_step));
+        }
+        let (mut q, mut v, mut a) = steady_state(self.scenario, self.reduced, self.plan.start);
         let mut out = RawOutput {
             plan: self.plan,
             first_step,
@@ -377,6 +380,50 @@ impl<'a> Integrator<'a> {
             out.events = tr.finish(self.scenario.integration.duration);
         }
         Ok(out)
+    }
+
+    /// A run without rub is linear and starts on its steady orbit, so it
+    /// stays there: its probes are the closed-form steady state at every
+    /// internal step, Σ Re(row · Q̂ (1, iω, −ω²) e^{iωt}) per unbalance,
+    /// instead of integrated (Newmark approximates the same orbit to
+    /// O((ωΔt)²): 2e-5 at 25.6 kHz, `tests/rub_transient.rs`).
+    fn linear_steady_state(&self, first_step: usize) -> RawOutput {
+        let lines = harmonics(self.scenario, self.reduced);
+        let (start, dt) = (self.plan.start, self.plan.time_step);
+        let probes = (self.probe_rows.iter().zip(&self.scenario.outputs))
+            .map(|(row, p)| {
+                let phasors: Vec<(f64, Complex<f64>)> = (lines.iter())
+                    .map(|h| {
+                        let at_probe: Complex<f64> =
+                            row.iter().zip(&h.amplitude).map(|(r, q)| q * *r).sum();
+                        let factor = match p.quantity {
+                            Quantity::Displacement => Complex::new(1.0, 0.0),
+                            Quantity::Velocity => Complex::new(0.0, h.omega),
+                            Quantity::Acceleration => Complex::new(-h.omega * h.omega, 0.0),
+                        };
+                        (h.omega, factor * at_probe)
+                    })
+                    .collect();
+                (first_step..self.plan.steps)
+                    .map(|step| {
+                        let t = start + (step + 1) as f64 * dt;
+                        (phasors.iter())
+                            .map(|(w, c)| (c * Complex::from_polar(1.0, w * t)).re)
+                            .sum()
+                    })
+                    .collect()
+            })
+            .collect();
+        let kept = self.plan.steps - first_step;
+        RawOutput {
+            plan: self.plan,
+            first_step,
+            probes,
+            rub_force: [vec![0.0; kept], vec![0.0; kept]],
+            energy: None,
+            events: Vec::new(),
+            max_newton_iterations: 0,
+        }
     }
 
     fn blow_up(&self, t: f64, detail: String) -> SimError {
