@@ -8,6 +8,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use dataset_support::scratch_dir;
+use rubsim::dataset::manifest::Row;
+use rubsim::dataset::split::Split;
 use rubsim::dataset::{DatasetScenario, draw_attempt, record};
 
 /// `scenarios/default.toml` at the paper's Fig. 17 point (Ω1 = 2400 rpm,
@@ -108,4 +110,6 @@ fn a_penetration_deeper_than_the_clearance_is_drawn_again() {
     );
     assert_ne!(rec.label["fault_draw"], "0");
     assert!(penetration > 0.0 && penetration <= clearance);
+    let row = Row::new(&rec, "rec_000017.mcap", 0, Split::Train, &[]).unwrap();
+    assert_eq!(row.fault_draw.to_string(), rec.label["fault_draw"]);
 }

@@ -46,7 +46,7 @@ class Dataset:
     channels: list  # accelerometer names, the order of axis 1
     sample_rate_hz: float
     rows: list  # manifest rows (dicts), in the order of axis 0
-    labels: dict  # name -> (N,) array: class, class_id, severity_grade, build, index, split
+    labels: dict  # name -> (N,) array: class, class_id, severity_grade, build, index, split, fault_draw
     parameters: dict  # name -> float64 (N,), NaN where a recording has no such parameter
     info: dict  # dataset.json
 
@@ -110,6 +110,7 @@ def load(directory, split=None, verify=True) -> Dataset:
         "build": np.array([r["build"] for r in rows], np.int64),
         "index": np.array([r["index"] for r in rows], np.int64),
         "split": np.array([r["split"] for r in rows]),
+        "fault_draw": np.array([r.get("fault_draw", 0) for r in rows], np.int64),
     }
     return Dataset(x, channels, rate or 0.0, rows, labels, parameters, info)
 

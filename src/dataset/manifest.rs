@@ -34,6 +34,11 @@ pub struct Row {
     pub contact_duty_fraction: f64,
     /// Contact events per inner-spool revolution.
     pub impacts_per_revolution: f64,
+    /// Which fault draw was kept: 0 the first, k the k-th redraw after
+    /// diverging, growing or too-deep draws (0 in manifests written before
+    /// redraws existed).
+    #[serde(default)]
+    pub fault_draw: u64,
     /// Dataset seed.
     pub seed: u64,
     /// Engine build (group id).
@@ -88,6 +93,7 @@ impl Row {
             peak_penetration_m: number("peak_penetration_m")?,
             contact_duty_fraction: number("contact_duty_fraction")?,
             impacts_per_revolution: number("impacts_per_revolution")?,
+            fault_draw: label("fault_draw")?.parse()?,
             seed,
             build: label("build")?.parse()?,
             split,
