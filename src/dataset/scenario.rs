@@ -11,6 +11,7 @@ use crate::input::{Checker, InputError, load_toml};
 use crate::model::Model;
 use crate::rub::DentProfile;
 use crate::sensor::{SensorSpec, TachSpec};
+use crate::sim::scenario::{TimeGrid, check_time_grid};
 
 /// The file as written. SI units unless a field name says otherwise.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -320,17 +321,17 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         .check(&c, "rub.multi_point_dents", 2.0, 16.0, "2 to 16 dents")?;
     c.positive("rub.max_penetration_ratio", r.max_penetration_ratio, "× D")?;
     let g = &f.integration;
-    c.non_negative("integration.settle", g.settle, "s")?;
-    c.positive("integration.duration", g.duration, "s")?;
-    c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
-    c.positive("integration.bandwidth_hz", g.bandwidth_hz, "Hz")?;
-    c.within(
-        "integration.max_rms_growth",
-        g.max_rms_growth,
-        1.0,
-        f64::MAX,
-        "a finite number ≥ 1",
+    check_time_grid(
+        &c,
+        TimeGrid {
+            steps_per_dent: g.steps_per_dent,
+            settle: g.settle,
+            duration: g.duration,
+            output_rate_hz: g.output_rate_hz,
+            max_rms_growth: g.max_rms_growth,
+        },
     )?;
+    c.positive("integration.bandwidth_hz", g.bandwidth_hz, "Hz")?;
     if g.output_rate_hz < 2.0 * g.bandwidth_hz {
         return Err(c.fail(
             "integration.output_rate_hz",
@@ -339,13 +340,6 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
                 "≥ 2 × integration.bandwidth_hz = {} Hz",
                 2.0 * g.bandwidth_hz
             ),
-        ));
-    }
-    if g.steps_per_dent < 8 {
-        return Err(c.fail(
-            "integration.steps_per_dent",
-            &g.steps_per_dent.to_string(),
-            "an integer ≥ 8",
         ));
     }
     if f.sensors.is_empty() {

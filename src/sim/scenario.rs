@@ -138,6 +138,41 @@ pub struct IntegrationSpec {
     pub max_rms_growth: f64,
 }
 
+/// The `[integration]` fields a simulation scenario and a dataset scenario
+/// share.
+pub(crate) struct TimeGrid {
+    pub steps_per_dent: usize,
+    /// s
+    pub settle: f64,
+    /// s
+    pub duration: f64,
+    /// Hz
+    pub output_rate_hz: f64,
+    /// 1
+    pub max_rms_growth: f64,
+}
+
+/// Checks the shared `[integration]` fields, naming each as `integration.<field>`.
+pub(crate) fn check_time_grid(c: &Checker, g: TimeGrid) -> Result<(), InputError> {
+    if g.steps_per_dent < 8 {
+        return Err(c.fail(
+            "integration.steps_per_dent",
+            &g.steps_per_dent.to_string(),
+            "an integer ≥ 8",
+        ));
+    }
+    c.non_negative("integration.settle", g.settle, "s")?;
+    c.positive("integration.duration", g.duration, "s")?;
+    c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
+    c.within(
+        "integration.max_rms_growth",
+        g.max_rms_growth,
+        1.0,
+        f64::MAX,
+        "a finite number ≥ 1",
+    )
+}
+
 /// Default of `integration.max_rms_growth` (1): 5 %, far above the
 /// window-to-window RMS scatter of a steady rub response.
 pub(crate) fn default_max_rms_growth() -> f64 {
@@ -344,29 +379,22 @@ impl Scenario {
             .map(|r| check_rub(&c, r, &model))
             .transpose()?;
         let g = &file.integration;
-        if g.steps_per_dent < 8 {
-            return Err(c.fail(
-                "integration.steps_per_dent",
-                &g.steps_per_dent.to_string(),
-                "an integer ≥ 8",
-            ));
-        }
+        check_time_grid(
+            &c,
+            TimeGrid {
+                steps_per_dent: g.steps_per_dent,
+                settle: g.settle,
+                duration: g.duration,
+                output_rate_hz: g.output_rate_hz,
+                max_rms_growth: g.max_rms_growth,
+            },
+        )?;
         if let Some(dt) = g.time_step {
             c.positive("integration.time_step", dt, "s")?;
         }
-        c.non_negative("integration.settle", g.settle, "s")?;
-        c.positive("integration.duration", g.duration, "s")?;
-        c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
         if let Some(f) = g.basis_cutoff_hz {
             c.positive("integration.basis_cutoff_hz", f, "Hz")?;
         }
-        c.within(
-            "integration.max_rms_growth",
-            g.max_rms_growth,
-            1.0,
-            f64::MAX,
-            "a finite number ≥ 1",
-        )?;
         let outputs = if file.outputs.is_empty() {
             default_probes(rub.as_ref())
         } else {
