@@ -384,38 +384,113 @@ fn a_growing_rub_response_is_refused() {
     assert!(simulate(&s).is_ok());
 }
 
-/// A healthy run is the closed-form linear steady state; the Newmark
-/// integrator must stay on the same orbit when nothing touches: the rub
-/// case with its clearance opened to 1 m (no contact ever) and the healthy
-/// case, in the same basis, give the same signals to Newmark's accuracy,
-/// O((ωΔt)²) = 1.5e-5 at f2 = 64 Hz and Δt = 9.77 µs (measured 2.0e-5 of
-/// the peak on every probe; bound 1e-4).
+/// The linear part of every run is evaluated in closed form
+/// (`sim::linear`); a plain modal Newmark integration of the same forces
+/// (both unbalances and a modulated, fixed-direction tone on the casing),
+/// started on the same orbit, must stay on it to Newmark's accuracy,
+/// O((ωΔt)²): 1.2e-4 at the tone's upper sideband (552 Hz) with
+/// Δt = 2.5 µs (measured 3.0e-5 of the peak on the accelerations, 6e-7 on
+/// the displacements; at the default Δt = 19.5 µs, 1.2e-3; bound 1e-4).
 #[test]
-fn the_integrator_without_contact_stays_on_the_closed_form_orbit() {
-    let mut open = load("paper_fig10_rub_k1.6");
-    open.integration.duration = 1.0;
-    let rub = open.rub.as_mut().unwrap();
-    rub.clearance.nominal = 1.0;
-    rub.clearance.dents.clear();
-    let reduced = rubsim::sim::default_basis(&open);
-    let integrated = rubsim::sim::run_reduced(&open, &reduced, 0.0, false).unwrap();
-    assert!(integrated.events.is_empty());
-    let mut healthy = load("paper_fig09_healthy_k1.6");
-    healthy.integration.duration = 1.0;
-    healthy.outputs = open.outputs.clone();
-    let closed = rubsim::sim::run_reduced(&healthy, &reduced, 0.0, false).unwrap();
-    for (p, (a, b)) in (open.outputs.iter()).zip(integrated.probes.iter().zip(&closed.probes)) {
-        let peak = b.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        let worst = a
-            .iter()
-            .zip(b)
-            .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-        println!(
-            "{}: largest difference {:.2e} of the peak",
-            p.name(),
-            worst / peak
-        );
-        assert_eq!(a.len(), b.len());
-        assert!(worst < 1e-4 * peak, "{}", p.name());
+fn the_closed_form_linear_response_equals_newmark_integration() {
+    use rubsim::sim::excitation::{ForceDirection, Modulation, SpoolRef, Tone};
+    use rubsim::sim::linear::{modal_amplitude, phasors};
+    let mut s = load("paper_fig09_healthy_k1.6");
+    s.integration.settle = 0.0;
+    s.integration.duration = 0.5;
+    s.integration.time_step = Some(2.5e-6);
+    s.tones.push(Tone {
+        name: "stage".into(),
+        node: 45,
+        spool: SpoolRef::Outer,
+        order: 8.0,
+        amplitude: 40.0,
+        phase: 0.3,
+        direction: ForceDirection::Fixed(0.7),
+        modulation: Some(Modulation {
+            depth: 0.3,
+            spool: SpoolRef::Inner,
+            order: 1.0,
+            phase: 1.1,
+        }),
+    });
+    let reduced = rubsim::sim::default_basis(&s);
+    let closed = rubsim::sim::run_reduced(&s, &reduced, 0.0, false).unwrap();
+    let plan = closed.plan;
+    let (r, dt) = (reduced.size(), plan.time_step);
+    let phi = reduced.basis();
+    let d = reduced.damping_at(s.spin, s.ratio);
+    let d = DMatrix::from_fn(r, r, |i, j| d[(i, j)]);
+    let w2 = reduced.omega_squared();
+    let (a0, a1, a2) = (4.0 / (dt * dt), 2.0 / dt, 4.0 / dt);
+    let lu = DMatrix::from_fn(r, r, |i, j| {
+        a1 * d[(i, j)] + if i == j { a0 + w2[i] } else { 0.0 }
+    })
+    .lu();
+    let forces = phasors(&s);
+    let amplitudes: Vec<_> = forces
+        .iter()
+        .map(|p| modal_amplitude(&s, &reduced, p))
+        .collect();
+    let state = |t: f64, order: u32| -> DVector<f64> {
+        DVector::from_fn(r, |j, _| {
+            (forces.iter().zip(&amplitudes))
+                .map(|(p, q)| {
+                    let z = q[j]
+                        * Complex::new(0.0, p.omega).powu(order)
+                        * Complex::from_polar(1.0, p.omega * t);
+                    z.re
+                })
+                .sum()
+        })
+    };
+    let force = |t: f64| -> DVector<f64> {
+        DVector::from_fn(r, |j, _| {
+            forces
+                .iter()
+                .map(|p| {
+                    let e = Complex::from_polar(1.0, p.omega * t);
+                    let dof = DOF_PER_NODE * p.node;
+                    (p.x * e).re * phi[(dof, j)] + (p.y * e).re * phi[(dof + 1, j)]
+                })
+                .sum()
+        })
+    };
+    let (mut q, mut v, mut a) = (
+        state(plan.start, 0),
+        state(plan.start, 1),
+        state(plan.start, 2),
+    );
+    let rows: Vec<DVector<f64>> = s
+        .outputs
+        .iter()
+        .map(|p| DVector::from_fn(r, |j, _| phi[(p.dof(), j)]))
+        .collect();
+    let mut worst = vec![0.0_f64; rows.len()];
+    let mut peak = vec![0.0_f64; rows.len()];
+    for step in 0..plan.steps {
+        let t = plan.start + (step + 1) as f64 * dt;
+        let rhs = force(t) + &a + (&q * a0) + (&v * a2) + &d * (&q * a1 + &v);
+        let q_new = lu.solve(&rhs).unwrap();
+        let a_new = (&q_new - &q) * a0 - &v * a2 - &a;
+        v = (&q_new - &q) * a1 - &v;
+        (q, a) = (q_new, a_new);
+        if step < closed.first_step {
+            continue;
+        }
+        for (k, (row, p)) in rows.iter().zip(&s.outputs).enumerate() {
+            let x = match p.quantity {
+                rubsim::sim::scenario::Quantity::Displacement => row.dot(&q),
+                rubsim::sim::scenario::Quantity::Velocity => row.dot(&v),
+                rubsim::sim::scenario::Quantity::Acceleration => row.dot(&a),
+            };
+            let y = closed.probes[k][step - closed.first_step];
+            worst[k] = worst[k].max((x - y).abs());
+            peak[k] = peak[k].max(y.abs());
+        }
+    }
+    for (p, (w, m)) in s.outputs.iter().zip(worst.iter().zip(&peak)) {
+        println!("{}: largest difference {:.2e} of the peak", p.name(), w / m);
+        assert!(*w < 1e-4 * m, "{}", p.name());
     }
 }

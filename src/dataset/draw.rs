@@ -177,6 +177,8 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         model: None,
         operating: OperatingSpec { speed_rpm, ratio },
         unbalance,
+        tones: Vec::new(),
+        background: Vec::new(),
         rub,
         integration: IntegrationSpec {
             steps_per_dent: g.steps_per_dent,

@@ -3,11 +3,13 @@
 
 pub mod campbell;
 pub mod reduced;
+pub mod state_space;
 pub mod undamped;
 pub mod whirl;
 
 pub use campbell::{Campbell, CriticalSpeed, Excitation};
 pub use reduced::{Basis, Mode, ReducedSystem, mac};
+pub use state_space::{ComplexModes, StateSpaceError};
 pub use undamped::UndampedModes;
 pub use whirl::Whirl;
 

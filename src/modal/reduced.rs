@@ -159,25 +159,7 @@ impl ReducedSystem {
     /// [`MAX_DAMPING_RATIO`], are left out.
     pub fn modes_at(&self, omega_inner: f64, ratio: f64, count: usize) -> Vec<Mode> {
         let r = self.size();
-        let d = self.damping_at(omega_inner, ratio);
-        let a = Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
-            (true, true) => 0.0,
-            (true, false) => {
-                if j - r == i {
-                    self.scale[i]
-                } else {
-                    0.0
-                }
-            }
-            (false, true) => {
-                if i - r == j {
-                    -self.omega_squared[j] / self.scale[j]
-                } else {
-                    0.0
-                }
-            }
-            (false, false) => -d[(i - r, j - r)],
-        });
+        let a = self.state_matrix(omega_inner, ratio);
         let evd = a
             .eigen()
             .expect("eigenproblem of a finite state matrix converges");
@@ -195,6 +177,37 @@ impl ReducedSystem {
                 self.mode(values[k], coords)
             })
             .collect()
+    }
+
+    /// The first-order state matrix A of z = [S q, q̇] at inner speed Ω1
+    /// (rad/s) and ratio κ: ż = A z + [0, f], with S = diag(max(ω_r, 1 rad/s))
+    /// so both halves of the state have one magnitude (see the module doc).
+    pub fn state_matrix(&self, omega_inner: f64, ratio: f64) -> Mat<f64> {
+        let r = self.size();
+        let d = self.damping_at(omega_inner, ratio);
+        Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
+            (true, true) => 0.0,
+            (true, false) => {
+                if j - r == i {
+                    self.scale[i]
+                } else {
+                    0.0
+                }
+            }
+            (false, true) => {
+                if i - r == j {
+                    -self.omega_squared[j] / self.scale[j]
+                } else {
+                    0.0
+                }
+            }
+            (false, false) => -d[(i - r, j - r)],
+        })
+    }
+
+    /// The state scaling S = diag(max(ω_r, 1 rad/s)) of [`Self::state_matrix`].
+    pub fn state_scale(&self) -> &[f64] {
+        &self.scale
     }
 
     fn mode(&self, eigenvalue: c64, coords: Vec<c64>) -> Mode {

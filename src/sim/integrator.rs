@@ -1,25 +1,30 @@
-//! Newmark average-acceleration integration in a basis of undamped modes,
-//! with the rub force implicit (MODEL.md §6).
+//! Newmark average-acceleration integration of the response to the rub
+//! forces, in a basis of undamped modes, with the rub force implicit
+//! (MODEL.md §6).
 //!
-//! In modal coordinates q (u = Φ_r q, Φ_rᵀ M Φ_r = I) each step solves
-//! S q_{n+1} = f + (history terms), S = a0 I + a1 D + Λ, with D the projected
-//! damping and gyroscopic matrix at the constant speed, so S⁻¹ is formed
-//! once. The rub force depends only on the rotor–casing relative
-//! displacement d = R q (2 components), so
-//! d = d_lin + H F(d, ḋ(d)), H = R S⁻¹ Rᵀ (2 × 2),
+//! The structure is linear and only the contact force depends on its
+//! motion, so a run is the linear response to every other force (unbalance,
+//! tones, background: `sim::linear`, in closed form) plus the response to
+//! the contact forces, integrated here from rest. In modal coordinates q
+//! (u = Φ_r q, Φ_rᵀ M Φ_r = I) each step solves
+//! S q_{n+1} = R^T F + (history terms), S = a0 I + a1 D + Λ, with D the
+//! projected damping and gyroscopic matrix at the constant speed, so S⁻¹ is
+//! formed once. The rub force depends only on the rotor–casing relative
+//! displacement, the linear part's d_ext plus the contact part's d = R q,
+//! so d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext), H = R S⁻¹ Rᵀ (2 × 2),
 //! is solved by Newton on 2 unknowns each step, with ḋ tied to d by the
 //! Newmark relations: the contact is fully implicit, the linear part never
 //! refactorised. With every mode retained this is exactly the full-order
-//! Newmark scheme (the scheme is invariant under a change of basis).
+//! Newmark scheme for the contact response.
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Complex, DMatrix};
+use nalgebra::DMatrix;
 
 use super::SimError;
 use super::events::ContactTracker;
+use super::linear::{Grid, Output};
 use super::scenario::{Quantity, Rub, Scenario};
-use super::steady::{harmonics, steady_state};
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
 use crate::rub::BladeForce;
@@ -108,23 +113,14 @@ pub struct RawOutput {
     pub probes: Vec<Vec<f64>>,
     /// Total rub force on the rotor, x and y (N).
     pub rub_force: [Vec<f64>; 2],
-    /// Total energy ½q̇ᵀq̇ + ½qᵀΛq + contact potential (J), if tracked.
+    /// Energy of the contact response ½q̇ᵀq̇ + ½qᵀΛq plus the contact
+    /// potential (J), if tracked: the total energy of a run without linear
+    /// excitation (no unbalance, tones or background).
     pub energy: Option<Vec<f64>>,
     /// Contact events of every blade.
     pub events: Vec<super::events::ContactEvent>,
     /// Largest Newton iteration count of any step.
     pub max_newton_iterations: usize,
-}
-
-/// RMS of the last quarter of `series` over that of its first quarter: 1
-/// for a steady (periodic or quasi-periodic) response over many periods,
-/// > 1 for a growing one; None for a series too short or zero at first.
-fn rms_growth(series: &[f64]) -> Option<f64> {
-    let quarter = series.len() / 4;
-    let mean_square = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
-    let first = mean_square(&series[..quarter]);
-    let last = mean_square(&series[series.len() - quarter..]);
-    (quarter > 0 && first > 0.0).then(|| (last / first).sqrt())
 }
 
 /// Row-major dense r × r matrix–vector product y = A x.
@@ -156,6 +152,13 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + tail
 }
 
+/// Relative rotor–casing displacement (m) and velocity (m/s), x and y.
+#[derive(Debug, Clone, Copy)]
+struct Kinematics {
+    displacement: [f64; 2],
+    velocity: [f64; 2],
+}
+
 /// The contact operators in modal coordinates.
 struct ContactOperator {
     /// R: rows of Φ_r giving d = (x_rotor − x_casing, y_rotor − y_casing).
@@ -174,9 +177,52 @@ pub struct Integrator<'a> {
     omega_sq: Vec<f64>,
     s_inv: Vec<f64>,
     probe_rows: Vec<Vec<f64>>,
-    unbalance_rows: Vec<[Vec<f64>; 2]>,
     contact: Option<ContactOperator>,
     reduced: &'a ReducedSystem,
+}
+
+/// The linear response the contact sees: rotor-minus-casing displacement
+/// and velocity (x, y) at every internal step (m, m/s).
+struct LinearContact {
+    displacement: [Vec<f64>; 2],
+    velocity: [Vec<f64>; 2],
+}
+
+/// Sums of squares of the contact response of every probe over the first
+/// and the last quarter of the recording, for the growth check.
+struct Quarters {
+    quarter: usize,
+    kept: usize,
+    first: Vec<f64>,
+    last: Vec<f64>,
+}
+
+impl Quarters {
+    fn new(kept: usize, probes: usize) -> Quarters {
+        Quarters {
+            quarter: kept / 4,
+            kept,
+            first: vec![0.0; probes],
+            last: vec![0.0; probes],
+        }
+    }
+
+    fn add(&mut self, sample: usize, probe: usize, value: f64) {
+        if sample < self.quarter {
+            self.first[probe] += value * value;
+        } else if sample >= self.kept - self.quarter {
+            self.last[probe] += value * value;
+        }
+    }
+
+    /// The largest RMS ratio, last quarter over first, of the probes whose
+    /// contact response is not zero at first.
+    fn growth(&self) -> Option<f64> {
+        (self.first.iter().zip(&self.last))
+            .filter(|(f, _)| **f > 0.0 && self.quarter > 0)
+            .map(|(f, l)| (l / f).sqrt())
+            .reduce(f64::max)
+    }
 }
 
 impl<'a> Integrator<'a> {
@@ -230,200 +276,190 @@ impl<'a> Integrator<'a> {
             newmark,
             s_inv: s_inv_rows,
             probe_rows: scenario.outputs.iter().map(|p| row(p.dof())).collect(),
-            unbalance_rows: scenario
-                .unbalance
-                .iter()
-                .map(|u| [row(DOF_PER_NODE * u.node), row(DOF_PER_NODE * u.node + 1)])
-                .collect(),
             omega_sq,
             contact,
             reduced,
         }
     }
 
-    /// Modal unbalance force at time t (s) into `f`.
-    fn unbalance_force(&self, t: f64, f: &mut [f64]) {
-        f.fill(0.0);
-        for (u, rows) in self.scenario.unbalance.iter().zip(&self.unbalance_rows) {
-            let w = u.speed_factor * self.scenario.spin;
-            let amp = u.moment * w * w;
-            let (c, s) = ((w * t + u.phase).cos(), (w * t + u.phase).sin());
-            for ((fi, x), y) in f.iter_mut().zip(&rows[0]).zip(&rows[1]) {
-                *fi += amp * (c * x + s * y);
-            }
+    /// The internal grid: sample k is the state after step k.
+    fn grid(&self) -> Grid {
+        Grid {
+            first_time: self.plan.start + self.plan.time_step,
+            dt: self.plan.time_step,
+            len: self.plan.steps,
         }
     }
 
-    /// Integrates from the linear steady state at `plan.start` to the end;
-    /// `record_from` (s) is the first time whose samples are kept.
+    /// Runs from `plan.start` to the end; `record_from` (s) is the first
+    /// time whose samples are kept. The response is the linear one
+    /// (`sim::linear`: unbalance, tones, background, in closed form) plus,
+    /// with a rub, the response to the contact forces, integrated from rest
+    /// at `plan.start` (superposition: the structure is linear, only the
+    /// contact force depends on the motion, through the total rotor–casing
+    /// displacement and velocity).
     pub fn run(&self, record_from: f64, track_energy: bool) -> Result<RawOutput, SimError> {
-        let r = self.reduced.size();
         let dt = self.plan.time_step;
-        let nm = self.newmark;
         let first_step = ((record_from - self.plan.start) / dt).round().max(1.0) as usize - 1;
         let kept = self.plan.steps - first_step;
-        if self.contact.is_none() && !track_energy {
-            return Ok(self.linear_steady_state(first_step));
+        let mut outputs: Vec<Output> = (self.probe_rows.iter().zip(&self.scenario.outputs))
+            .map(|(row, p)| Output {
+                row: row.clone(),
+                quantity: p.quantity,
+                from: first_step,
+            })
+            .collect();
+        if let Some(op) = &self.contact {
+            for quantity in [Quantity::Displacement, Quantity::Velocity] {
+                outputs.extend(op.rel.iter().map(|row| Output {
+                    row: row.clone(),
+                    quantity,
+                    from: 0,
+                }));
+            }
         }
-        let (mut q, mut v, mut a) = steady_state(self.scenario, self.reduced, self.plan.start);
+        let mut linear =
+            super::linear::response(self.scenario, self.reduced, self.grid(), &outputs)?;
+        let contact = (self.contact.is_some()).then(|| {
+            let mut rel = linear.split_off(self.probe_rows.len());
+            let velocity = [rel.remove(2), rel.remove(2)];
+            LinearContact {
+                displacement: [rel.remove(0), rel.remove(0)],
+                velocity,
+            }
+        });
         let mut out = RawOutput {
             plan: self.plan,
             first_step,
-            probes: vec![Vec::with_capacity(kept); self.probe_rows.len()],
-            rub_force: [Vec::with_capacity(kept), Vec::with_capacity(kept)],
+            probes: linear,
+            rub_force: [vec![0.0; kept], vec![0.0; kept]],
             energy: track_energy.then(|| Vec::with_capacity(kept)),
             events: Vec::new(),
             max_newton_iterations: 0,
         };
-        let rub = self.scenario.rub.as_ref();
-        let mut tracker = rub.map(|rb| ContactTracker::new(rb.blades));
-        let rel_of = |x: &[f64]| -> [f64; 2] {
-            self.contact
-                .as_ref()
-                .map_or([0.0; 2], |c| [dot(&c.rel[0], x), dot(&c.rel[1], x)])
-        };
-        let (mut d_n, mut dv_n, mut da_n) = (rel_of(&q), rel_of(&v), rel_of(&a));
-        let (mut f, mut hist, mut rhs, mut q_new) =
-            (vec![0.0; r], vec![0.0; r], vec![0.0; r], vec![0.0; r]);
+        if let (Some(lin), Some(op), Some(rub)) = (contact, &self.contact, &self.scenario.rub) {
+            self.integrate_contact(&mut out, &lin, op, rub)?;
+        }
+        Ok(out)
+    }
+
+    /// Integrates the response to the contact forces from rest and adds it
+    /// to the probes of `out`; fills the rub force, events and energy.
+    fn integrate_contact(
+        &self,
+        out: &mut RawOutput,
+        lin: &LinearContact,
+        op: &ContactOperator,
+        rub: &Rub,
+    ) -> Result<(), SimError> {
+        let r = self.reduced.size();
+        let dt = self.plan.time_step;
+        let nm = self.newmark;
+        let first_step = out.first_step;
+        let mut quarters = Quarters::new(self.plan.steps - first_step, self.probe_rows.len());
+        let mut tracker = ContactTracker::new(rub.blades);
+        let (mut q, mut v, mut a) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
+        let (mut d_n, mut dv_n, mut da_n) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        let (mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         let (half_dt, two_over_dt) = (0.5 * dt, 2.0 / dt);
         for step in 0..self.plan.steps {
             let t = self.plan.start + (step + 1) as f64 * dt;
-            self.unbalance_force(t, &mut f);
-            // S q' = f + a + a0 q + a2 v + D w with w = a1 q + v. Since
+            // S q' = a + a0 q + a2 v + D w with w = a1 q + v (no external
+            // force: the contact response only). Since
             // D = (S − a0 I − Λ)/a1, S⁻¹ D w = w/a1 − S⁻¹ (a0 I + Λ) w/a1, so
-            // q' = q + (Δt/2) v + S⁻¹ g, g = f + a + (2/Δt) v − Λ (q + (Δt/2) v):
-            // one dense product per step instead of two, and no large
-            // a0 q terms to cancel (β = 1/4, γ = 1/2).
+            // q' = q + (Δt/2) v + S⁻¹ g, g = a + (2/Δt) v − Λ (q + (Δt/2) v):
+            // one dense product per step (β = 1/4, γ = 1/2).
             for i in 0..r {
                 hist[i] = q[i] + half_dt * v[i];
-                rhs[i] = f[i] + a[i] + two_over_dt * v[i] - self.omega_sq[i] * hist[i];
+                rhs[i] = a[i] + two_over_dt * v[i] - self.omega_sq[i] * hist[i];
             }
             matvec(&self.s_inv, &rhs, &mut q_new);
             for i in 0..r {
                 q_new[i] += hist[i];
             }
-            let mut force = [0.0; 2];
-            if let (Some(op), Some(rb), Some(tr)) = (&self.contact, rub, tracker.as_mut()) {
-                let d_lin = [dot(&op.rel[0], &q_new), dot(&op.rel[1], &q_new)];
-                let (d, fr, iters) = self.solve_contact(op, rb, tr, t, d_lin, d_n, dv_n)?;
-                out.max_newton_iterations = out.max_newton_iterations.max(iters);
-                force = fr;
-                for ((qi, rx), ry) in q_new.iter_mut().zip(&op.response[0]).zip(&op.response[1]) {
-                    *qi += rx * force[0] + ry * force[1];
-                }
-                let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
-                let da = [0, 1].map(|k| nm.a0 * (d[k] - d_n[k]) - nm.a2 * dv_n[k] - da_n[k]);
-                let blown = d[0].hypot(d[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
-                    != Some(std::cmp::Ordering::Less);
-                if blown {
-                    return Err(self.blow_up(
-                        t,
-                        format!("rotor–casing displacement {:.3e} m", d[0].hypot(d[1])),
-                    ));
-                }
-                tr.advance(t, dt);
-                (d_n, dv_n, da_n) = (d, dv, da);
+            let predicted = [dot(&op.rel[0], &q_new), dot(&op.rel[1], &q_new)];
+            let external = Kinematics {
+                displacement: [0, 1].map(|k| lin.displacement[k][step]),
+                velocity: [0, 1].map(|k| lin.velocity[k][step]),
+            };
+            let previous = Kinematics {
+                displacement: d_n,
+                velocity: dv_n,
+            };
+            let (d, force, iters) =
+                self.solve_contact(op, rub, &mut tracker, t, predicted, previous, external)?;
+            out.max_newton_iterations = out.max_newton_iterations.max(iters);
+            for ((qi, rx), ry) in q_new.iter_mut().zip(&op.response[0]).zip(&op.response[1]) {
+                *qi += rx * force[0] + ry * force[1];
             }
+            let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
+            let da = [0, 1].map(|k| nm.a0 * (d[k] - d_n[k]) - nm.a2 * dv_n[k] - da_n[k]);
+            let total = [0, 1].map(|k| d[k] + external.displacement[k]);
+            let blown = total[0].hypot(total[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
+                != Some(std::cmp::Ordering::Less);
+            if blown {
+                return Err(self.blow_up(
+                    t,
+                    format!(
+                        "rotor–casing displacement {:.3e} m",
+                        total[0].hypot(total[1])
+                    ),
+                ));
+            }
+            tracker.advance(t, dt);
+            (d_n, dv_n, da_n) = (d, dv, da);
             for i in 0..r {
                 let a_new = nm.a0 * (q_new[i] - q[i]) - nm.a2 * v[i] - a[i];
                 v[i] = nm.a1 * (q_new[i] - q[i]) - v[i];
                 a[i] = a_new;
                 q[i] = q_new[i];
             }
-            if step >= first_step {
-                for (series, (row, p)) in out
-                    .probes
-                    .iter_mut()
-                    .zip(self.probe_rows.iter().zip(&self.scenario.outputs))
-                {
-                    let state = match p.quantity {
-                        Quantity::Displacement => &q,
-                        Quantity::Velocity => &v,
-                        Quantity::Acceleration => &a,
-                    };
-                    let value = dot(row, state);
-                    if !value.is_finite() {
-                        return Err(self.blow_up(t, format!("{} = {value}", p.name())));
-                    }
-                    series.push(value);
+            if step < first_step {
+                continue;
+            }
+            let sample = step - first_step;
+            for (k, (row, p)) in self
+                .probe_rows
+                .iter()
+                .zip(&self.scenario.outputs)
+                .enumerate()
+            {
+                let state = match p.quantity {
+                    Quantity::Displacement => &q,
+                    Quantity::Velocity => &v,
+                    Quantity::Acceleration => &a,
+                };
+                let value = dot(row, state);
+                if !value.is_finite() {
+                    return Err(self.blow_up(t, format!("{} = {value}", p.name())));
                 }
-                out.rub_force[0].push(force[0]);
-                out.rub_force[1].push(force[1]);
-                if let Some(e) = out.energy.as_mut() {
-                    let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
-                    let strain: f64 = q
-                        .iter()
-                        .zip(&self.omega_sq)
-                        .map(|(x, w2)| 0.5 * w2 * x * x)
-                        .sum();
-                    e.push(kinetic + strain + tracker.as_ref().map_or(0.0, |tr| tr.potential(rub)));
-                }
+                quarters.add(sample, k, value);
+                out.probes[k][sample] += value;
+            }
+            out.rub_force[0][sample] = force[0];
+            out.rub_force[1][sample] = force[1];
+            if let Some(e) = out.energy.as_mut() {
+                let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
+                let strain: f64 = q
+                    .iter()
+                    .zip(&self.omega_sq)
+                    .map(|(x, w2)| 0.5 * w2 * x * x)
+                    .sum();
+                e.push(kinetic + strain + tracker.potential(Some(rub)));
             }
         }
-        // A linear, damped run cannot grow; a rub run can (friction feeds
-        // energy into a mode): every written probe must be steady.
+        // A linear, damped response cannot grow; the contact response can
+        // (friction feeds energy into a mode): it must be steady.
         let limit = self.scenario.integration.max_rms_growth;
-        let growth = rub.and_then(|_| {
-            out.probes
-                .iter()
-                .filter_map(|p| rms_growth(p))
-                .reduce(f64::max)
-        });
-        if let Some(ratio) = growth.filter(|&r| r > limit) {
+        if let Some(ratio) = quarters.growth().filter(|&r| r > limit) {
             return Err(SimError::SelfExcited {
                 scenario: self.scenario.name.clone(),
                 growth: ratio,
                 limit,
             });
         }
-        if let Some(tr) = tracker {
-            out.events = tr.finish(self.scenario.integration.duration);
-        }
-        Ok(out)
-    }
-
-    /// A run without rub is linear and starts on its steady orbit, so it
-    /// stays there: its probes are the closed-form steady state at every
-    /// internal step, Σ Re(row · Q̂ (1, iω, −ω²) e^{iωt}) per unbalance,
-    /// instead of integrated (Newmark approximates the same orbit to
-    /// O((ωΔt)²): 2e-5 at 25.6 kHz, `tests/rub_transient.rs`).
-    fn linear_steady_state(&self, first_step: usize) -> RawOutput {
-        let lines = harmonics(self.scenario, self.reduced);
-        let (start, dt) = (self.plan.start, self.plan.time_step);
-        let probes = (self.probe_rows.iter().zip(&self.scenario.outputs))
-            .map(|(row, p)| {
-                let phasors: Vec<(f64, Complex<f64>)> = (lines.iter())
-                    .map(|h| {
-                        let at_probe: Complex<f64> =
-                            row.iter().zip(&h.amplitude).map(|(r, q)| q * *r).sum();
-                        let factor = match p.quantity {
-                            Quantity::Displacement => Complex::new(1.0, 0.0),
-                            Quantity::Velocity => Complex::new(0.0, h.omega),
-                            Quantity::Acceleration => Complex::new(-h.omega * h.omega, 0.0),
-                        };
-                        (h.omega, factor * at_probe)
-                    })
-                    .collect();
-                (first_step..self.plan.steps)
-                    .map(|step| {
-                        let t = start + (step + 1) as f64 * dt;
-                        (phasors.iter())
-                            .map(|(w, c)| (c * Complex::from_polar(1.0, w * t)).re)
-                            .sum()
-                    })
-                    .collect()
-            })
-            .collect();
-        let kept = self.plan.steps - first_step;
-        RawOutput {
-            plan: self.plan,
-            first_step,
-            probes,
-            rub_force: [vec![0.0; kept], vec![0.0; kept]],
-            energy: None,
-            events: Vec::new(),
-            max_newton_iterations: 0,
-        }
+        out.events = tracker.finish(self.scenario.integration.duration);
+        Ok(())
     }
 
     fn blow_up(&self, t: f64, detail: String) -> SimError {
@@ -470,7 +506,10 @@ impl<'a> Integrator<'a> {
         total
     }
 
-    /// Newton on d = d_lin + H F(d, ḋ(d)); returns d, F and the iterations.
+    /// Newton on the contact response d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext),
+    /// with d_pred the contact response predicted without the new force and
+    /// d_ext the linear response; returns d (contact part), F and the
+    /// iterations.
     #[allow(clippy::too_many_arguments)]
     fn solve_contact(
         &self,
@@ -478,24 +517,31 @@ impl<'a> Integrator<'a> {
         rub: &Rub,
         tracker: &mut ContactTracker,
         t: f64,
-        d_lin: [f64; 2],
-        d_n: [f64; 2],
-        dv_n: [f64; 2],
+        predicted: [f64; 2],
+        previous: Kinematics,
+        external: Kinematics,
     ) -> Result<([f64; 2], [f64; 2], usize), SimError> {
         let nm = self.newmark;
         let h = op.compliance;
-        let mut d = d_lin;
-        let rate = |d: [f64; 2]| [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
+        let mut d = predicted;
+        let total = |d: [f64; 2]| {
+            let rate = [0, 1].map(|k| {
+                nm.a1 * (d[k] - previous.displacement[k]) - previous.velocity[k]
+                    + external.velocity[k]
+            });
+            ([0, 1].map(|k| d[k] + external.displacement[k]), rate)
+        };
         for iter in 1..=MAX_NEWTON {
-            let total = self.contact_force(rub, tracker, t, d, rate(d));
-            if total.force == [0.0; 2] {
-                return Ok((d, total.force, iter));
+            let (disp, rate) = total(d);
+            let force = self.contact_force(rub, tracker, t, disp, rate);
+            if force.force == [0.0; 2] {
+                return Ok((d, force.force, iter));
             }
             let g = [0, 1]
-                .map(|i| d[i] - d_lin[i] - h[i][0] * total.force[0] - h[i][1] * total.force[1]);
+                .map(|i| d[i] - predicted[i] - h[i][0] * force.force[0] - h[i][1] * force.force[1]);
             // J = I − H dF/dd (total derivative through ḋ(d)).
             let hj = |i: usize, j: usize| {
-                h[i][0] * total.d_force_d_disp[0][j] + h[i][1] * total.d_force_d_disp[1][j]
+                h[i][0] * force.d_force_d_disp[0][j] + h[i][1] * force.d_force_d_disp[1][j]
             };
             let jac = [[1.0 - hj(0, 0), -hj(0, 1)], [-hj(1, 0), 1.0 - hj(1, 1)]];
             let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
@@ -507,8 +553,9 @@ impl<'a> Integrator<'a> {
             if !(step[0].is_finite() && step[1].is_finite()) {
                 return Err(self.blow_up(t, "singular contact Jacobian".into()));
             }
-            if step[0].hypot(step[1]) < NEWTON_TOL + 1e-9 * d[0].hypot(d[1]) {
-                let force = self.contact_force(rub, tracker, t, d, rate(d)).force;
+            let (disp, rate) = total(d);
+            if step[0].hypot(step[1]) < NEWTON_TOL + 1e-9 * disp[0].hypot(disp[1]) {
+                let force = self.contact_force(rub, tracker, t, disp, rate).force;
                 return Ok((d, force, iter));
             }
         }

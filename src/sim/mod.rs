@@ -2,11 +2,14 @@
 //! scenario files, the implicit modal Newmark integrator, steady-state
 //! start and contact events.
 
+pub mod background;
 pub mod events;
+pub mod excitation;
 pub mod integrator;
+pub mod linear;
 pub mod output;
+pub mod psd;
 pub mod scenario;
-pub mod steady;
 
 pub use events::ContactEvent;
 pub use integrator::{Integrator, RawOutput, StepPlan};
@@ -43,6 +46,9 @@ pub enum SimError {
     /// The resampling filter could not be built for the output rate.
     #[error("resampling to the output rate: {0}")]
     Resampling(String),
+    /// A modal decomposition the linear response needs failed.
+    #[error("{0}")]
+    Modal(String),
     /// The implicit contact solve failed.
     #[error(
         "scenario {scenario}: the contact Newton iteration did not converge at t = {time_s:.6} s; try a smaller time step"
@@ -74,15 +80,16 @@ pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, 
 }
 
 /// The default simulation basis: undamped modes up to [`basis_cutoff_hz`],
-/// plus attachment modes at the rub and unbalance DOF (x and y), so the
-/// static compliance where forces act is exact.
+/// plus attachment modes at the x and y DOF of every node a force acts on
+/// (rub, unbalance, tones, background), so the static compliance where
+/// forces act is exact.
 pub fn default_basis(s: &Scenario) -> ReducedSystem {
     let system = SystemMatrices::assemble(&s.model);
-    let nodes = s
-        .rub
-        .iter()
+    let nodes = (s.rub.iter())
         .flat_map(|r| [r.rotor_node, r.casing_node])
-        .chain(s.unbalance.iter().map(|u| u.node));
+        .chain(s.unbalance.iter().map(|u| u.node))
+        .chain(s.tones.iter().map(|t| t.node))
+        .chain(s.background.iter().map(|b| b.node));
     let mut dofs: Vec<usize> = nodes
         .flat_map(|n| [DOF_PER_NODE * n, DOF_PER_NODE * n + 1])
         .collect();

@@ -6,6 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::excitation::{
+    Background, BackgroundSpec, Tone, ToneSpec, check_background, check_tones,
+};
 use crate::input::{Checker, InputError, load_toml};
 use crate::model::{DOF_PER_NODE, Model};
 use crate::rub::{Clearance, ContactLaw, Dent, DentProfile};
@@ -24,6 +27,12 @@ pub struct ScenarioFile {
     /// Unbalance masses.
     #[serde(default)]
     pub unbalance: Vec<UnbalanceSpec>,
+    /// Harmonic forces locked to a spool's speed (engine tones).
+    #[serde(default)]
+    pub tones: Vec<ToneSpec>,
+    /// Stationary random forces (engine background).
+    #[serde(default)]
+    pub background: Vec<BackgroundSpec>,
     /// Blade-casing rub; absent: healthy.
     #[serde(default)]
     pub rub: Option<RubSpec>,
@@ -320,6 +329,10 @@ pub struct Scenario {
     pub ratio: f64,
     /// Unbalances.
     pub unbalance: Vec<Unbalance>,
+    /// Engine tones.
+    pub tones: Vec<Tone>,
+    /// Engine background sources.
+    pub background: Vec<Background>,
     /// The rub, if any.
     pub rub: Option<Rub>,
     /// Integration settings.
@@ -395,6 +408,8 @@ impl Scenario {
         if let Some(f) = g.basis_cutoff_hz {
             c.positive("integration.basis_cutoff_hz", f, "Hz")?;
         }
+        let tones = check_tones(&c, &file.tones, &model, op.ratio)?;
+        let background = check_background(&c, &file.background, &model, 0.5 * g.output_rate_hz)?;
         let outputs = if file.outputs.is_empty() {
             default_probes(rub.as_ref())
         } else {
@@ -408,6 +423,8 @@ impl Scenario {
             spin: crate::units::rad_per_s_from_rpm(op.speed_rpm),
             ratio: op.ratio,
             unbalance,
+            tones,
+            background,
             rub,
             integration: g.clone(),
             outputs,

@@ -1,0 +1,373 @@
+//! The linear excitations of a run besides the unbalance, as written in
+//! scenario files and as checked for the solver: engine tones (harmonic
+//! forces locked to a spool's speed: blade-pass, 2×/3× spool harmonics,
+//! gear mesh) and the engine background (stationary random forces with a
+//! given power spectral density). Every one acts on the x and y DOF of one
+//! node; the structure's response to them is linear and is computed in
+//! closed form (`sim::linear`), the same in every class of recording.
+
+use nalgebra::Complex;
+use serde::{Deserialize, Serialize};
+
+use super::psd::PsdShape;
+use crate::input::{Checker, InputError};
+use crate::model::Model;
+
+/// The spool whose speed a frequency follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpoolRef {
+    /// Ω1.
+    Inner,
+    /// Ω2 = κ Ω1.
+    Outer,
+}
+
+impl SpoolRef {
+    /// Speed of this spool relative to Ω1 (1): 1 or κ.
+    pub fn factor(self, ratio: f64) -> f64 {
+        match self {
+            SpoolRef::Inner => 1.0,
+            SpoolRef::Outer => ratio,
+        }
+    }
+}
+
+/// How a tone's force vector moves in the x–y plane.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ToneDirection {
+    /// Rotating with the spin (+z), like an unbalance.
+    Forward,
+    /// Rotating against the spin.
+    Backward,
+    /// Along a fixed direction at this angle from x towards y (degrees):
+    /// a pressure load on the casing at one station.
+    FixedDeg(f64),
+}
+
+/// Amplitude modulation of a tone by a spool harmonic:
+/// A (1 + m cos(order·Ω t + ψ)) — a carrier with two sidebands at
+/// ± order·Ω, as blade-pass tones show when the rotor's orbit modulates the
+/// tip clearance once per revolution.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModulationSpec {
+    /// Modulation depth m (0 ≤ m ≤ 1).
+    pub depth: f64,
+    /// Spool of the modulating speed.
+    pub spool: SpoolRef,
+    /// Multiple of that spool's speed (> 0; default 1).
+    #[serde(default = "one")]
+    pub order: f64,
+    /// Phase ψ at t = 0 (degrees).
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn forward() -> ToneDirection {
+    ToneDirection::Forward
+}
+
+/// A harmonic force locked to a spool: frequency order × Ω_spool,
+/// amplitude `amplitude` (N, peak), on the x and y DOF of `node`.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ToneSpec {
+    /// Name, for messages and labels.
+    pub name: String,
+    /// Node (1-based).
+    pub node: usize,
+    /// Spool whose speed sets the frequency.
+    pub spool: SpoolRef,
+    /// Multiple of the spool's speed (> 0): e.g. a stage's blade count times
+    /// the harmonic number for a blade-pass tone.
+    pub order: f64,
+    /// Peak force (N).
+    pub amplitude: f64,
+    /// Phase at t = 0 (degrees).
+    #[serde(default)]
+    pub phase_deg: f64,
+    /// Rotating or fixed (default: forward rotating).
+    #[serde(default = "forward")]
+    pub direction: ToneDirection,
+    /// Optional amplitude modulation.
+    #[serde(default)]
+    pub modulation: Option<ModulationSpec>,
+}
+
+/// A stationary Gaussian random force on the x and y DOF of a node, the two
+/// directions independent, each with the one-sided power spectral density
+/// of `shape_db` scaled to RMS `rms` (N): aerodynamic and combustion
+/// pressure, rotor–stator interaction broadband.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BackgroundSpec {
+    /// Name, for messages and labels.
+    pub name: String,
+    /// Node (1-based).
+    pub node: usize,
+    /// The PSD's shape: [frequency (Hz), level (dB)] breakpoints, ascending
+    /// in frequency, joined linearly in dB over log frequency (power laws);
+    /// zero outside the first and last frequency. Only level differences
+    /// matter: `rms` sets the scale.
+    pub shape_db: Vec<[f64; 2]>,
+    /// RMS of the force in each direction (N) over the band.
+    pub rms: f64,
+    /// Seed of the realisation.
+    pub seed: u64,
+}
+
+/// A force direction, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ForceDirection {
+    /// Rotating with the spin.
+    Forward,
+    /// Rotating against the spin.
+    Backward,
+    /// Fixed, at this angle from x (rad).
+    Fixed(f64),
+}
+
+impl ForceDirection {
+    /// The (x, y) phasor factors of a unit force: f(t) = Re(F̂ e^{iωt}) with
+    /// F̂ = (x, y) e^{iφ}.
+    fn components(self) -> (Complex<f64>, Complex<f64>) {
+        match self {
+            ForceDirection::Forward => (Complex::new(1.0, 0.0), Complex::new(0.0, -1.0)),
+            ForceDirection::Backward => (Complex::new(1.0, 0.0), Complex::new(0.0, 1.0)),
+            ForceDirection::Fixed(a) => (Complex::new(a.cos(), 0.0), Complex::new(a.sin(), 0.0)),
+        }
+    }
+}
+
+/// A tone's modulation, checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Modulation {
+    /// Depth m (1).
+    pub depth: f64,
+    /// Spool of the modulating speed.
+    pub spool: SpoolRef,
+    /// Multiple of its speed (1).
+    pub order: f64,
+    /// Phase ψ (rad).
+    pub phase: f64,
+}
+
+/// A tone, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tone {
+    /// Name.
+    pub name: String,
+    /// Node (0-based).
+    pub node: usize,
+    /// Spool whose speed sets the frequency.
+    pub spool: SpoolRef,
+    /// Multiple of that speed (1).
+    pub order: f64,
+    /// Peak force (N).
+    pub amplitude: f64,
+    /// Phase at t = 0 (rad).
+    pub phase: f64,
+    /// Rotating or fixed.
+    pub direction: ForceDirection,
+    /// Amplitude modulation.
+    pub modulation: Option<Modulation>,
+}
+
+/// A background source, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Background {
+    /// Name.
+    pub name: String,
+    /// Node (0-based).
+    pub node: usize,
+    /// The PSD shape.
+    pub shape: PsdShape,
+    /// RMS per direction (N).
+    pub rms: f64,
+    /// Seed of the realisation.
+    pub seed: u64,
+}
+
+impl Background {
+    /// One-sided PSD of each direction's force at f (N²/Hz).
+    pub fn density(&self, f_hz: f64) -> f64 {
+        self.rms * self.rms * self.shape.relative_density(f_hz) / self.shape.integral()
+    }
+}
+
+/// One harmonic force component on a node: f(t) = Re(F̂ e^{iωt}) on its x
+/// and y DOF.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Phasor {
+    /// Node (0-based).
+    pub node: usize,
+    /// Angular frequency ω (rad/s).
+    pub omega: f64,
+    /// F̂ on x (N).
+    pub x: Complex<f64>,
+    /// F̂ on y (N).
+    pub y: Complex<f64>,
+}
+
+impl Phasor {
+    /// A force of peak `amplitude` (N) and phase `phase` (rad) at ω (rad/s).
+    pub fn new(node: usize, omega: f64, amplitude: f64, phase: f64, d: ForceDirection) -> Phasor {
+        let (x, y) = d.components();
+        let p = Complex::from_polar(amplitude, phase);
+        Phasor {
+            node,
+            omega,
+            x: x * p,
+            y: y * p,
+        }
+    }
+}
+
+impl Tone {
+    /// The tone's phasors at inner speed Ω1 (rad/s) and ratio κ: one, or
+    /// three with a modulation (carrier and the sidebands at ± the
+    /// modulating frequency, each of amplitude m A / 2).
+    pub fn phasors(&self, spin: f64, ratio: f64) -> Vec<Phasor> {
+        let omega = self.order * self.spool.factor(ratio) * spin;
+        let carrier = Phasor::new(self.node, omega, self.amplitude, self.phase, self.direction);
+        let Some(m) = self.modulation else {
+            return vec![carrier];
+        };
+        let w = m.order * m.spool.factor(ratio) * spin;
+        let side = 0.5 * m.depth * self.amplitude;
+        vec![
+            carrier,
+            Phasor::new(
+                self.node,
+                omega + w,
+                side,
+                self.phase + m.phase,
+                self.direction,
+            ),
+            Phasor::new(
+                self.node,
+                omega - w,
+                side,
+                self.phase - m.phase,
+                self.direction,
+            ),
+        ]
+    }
+}
+
+/// Checks the `[[tones]]` of a scenario at speed ratio κ.
+pub(crate) fn check_tones(
+    c: &Checker,
+    specs: &[ToneSpec],
+    model: &Model,
+    ratio: f64,
+) -> Result<Vec<Tone>, InputError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let at = format!("tones[{i}]");
+            let node = c.node(&format!("{at}.node"), t.node, model.node_count())?;
+            c.positive(&format!("{at}.order"), t.order, "multiple of the spool speed")?;
+            c.non_negative(&format!("{at}.amplitude"), t.amplitude, "N")?;
+            c.finite(&format!("{at}.phase_deg"), t.phase_deg)?;
+            let direction = match t.direction {
+                ToneDirection::Forward => ForceDirection::Forward,
+                ToneDirection::Backward => ForceDirection::Backward,
+                ToneDirection::FixedDeg(a) => {
+                    c.finite(&format!("{at}.direction.fixed_deg"), a)?;
+                    ForceDirection::Fixed(a.to_radians())
+                }
+            };
+            let modulation = t
+                .modulation
+                .map(|m| {
+                    c.within(
+                        &format!("{at}.modulation.depth"),
+                        m.depth,
+                        0.0,
+                        1.0,
+                        "0 ≤ m ≤ 1",
+                    )?;
+                    c.positive(
+                        &format!("{at}.modulation.order"),
+                        m.order,
+                        "multiple of the spool speed",
+                    )?;
+                    c.finite(&format!("{at}.modulation.phase_deg"), m.phase_deg)?;
+                    let carrier = t.order * t.spool.factor(ratio);
+                    let side = m.order * m.spool.factor(ratio);
+                    if side >= carrier {
+                        return Err(c.fail(
+                            &format!("{at}.modulation.order"),
+                            &m.order.to_string(),
+                            &format!(
+                                "a modulating frequency below the tone's ({side} × Ω1 ≥ {carrier} × Ω1)"
+                            ),
+                        ));
+                    }
+                    Ok(Modulation {
+                        depth: m.depth,
+                        spool: m.spool,
+                        order: m.order,
+                        phase: m.phase_deg.to_radians(),
+                    })
+                })
+                .transpose()?;
+            Ok(Tone {
+                name: t.name.clone(),
+                node,
+                spool: t.spool,
+                order: t.order,
+                amplitude: t.amplitude,
+                phase: t.phase_deg.to_radians(),
+                direction,
+                modulation,
+            })
+        })
+        .collect()
+}
+
+/// Checks the background sources; every band must lie below
+/// `nyquist_hz` (the output Nyquist frequency): a force the recording
+/// cannot carry is an input error, not a silent cut.
+pub(crate) fn check_background(
+    c: &Checker,
+    specs: &[BackgroundSpec],
+    model: &Model,
+    nyquist_hz: f64,
+) -> Result<Vec<Background>, InputError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let at = format!("background[{i}]");
+            let node = c.node(&format!("{at}.node"), b.node, model.node_count())?;
+            c.non_negative(&format!("{at}.rms"), b.rms, "N")?;
+            let shape = PsdShape::check(c, &format!("{at}.shape_db"), &b.shape_db)?;
+            let (_, top) = shape.band_hz();
+            if top > nyquist_hz {
+                return Err(c.fail(
+                    &format!("{at}.shape_db"),
+                    &format!("a band up to {top} Hz"),
+                    &format!(
+                        "a band below the output Nyquist frequency {nyquist_hz} Hz (integration.output_rate_hz / 2)"
+                    ),
+                ));
+            }
+            Ok(Background {
+                name: b.name.clone(),
+                node,
+                shape,
+                rms: b.rms,
+                seed: b.seed,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,216 @@
+//! The linear part of a run, in closed form: the steady response of the
+//! structure to every excitation that does not depend on its motion —
+//! unbalance and engine tones (harmonic: one complex solve
+//! (Λ − ω² I + iω D) Q̂ = Φᵀ F̂ per component) and the engine background
+//! (periodic random forces: H(f_k) X_k bin by bin through the complex
+//! modes). The response of a healthy run is exactly this; a rub run adds
+//! the response to the contact forces (`integrator`), by superposition.
+
+use nalgebra::{Complex, DMatrix, DVector};
+
+use super::SimError;
+use super::background::ForceSpectra;
+use super::excitation::{ForceDirection, Phasor};
+use super::scenario::{Quantity, Scenario};
+use crate::modal::{ComplexModes, ReducedSystem};
+use crate::model::DOF_PER_NODE;
+
+/// One signal to evaluate: a row of the modal basis (physical DOF or a
+/// combination of them, e.g. rotor minus casing), its quantity, and the
+/// first grid sample wanted.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// c with signal = c · q (r values).
+    pub row: Vec<f64>,
+    /// Displacement, velocity or acceleration of c · q.
+    pub quantity: Quantity,
+    /// Samples `from..len` of the grid are returned.
+    pub from: usize,
+}
+
+/// A uniform grid: sample k at `first_time + k · dt` (s), k < `len`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Grid {
+    /// Time of sample 0 (s).
+    pub first_time: f64,
+    /// Step (s).
+    pub dt: f64,
+    /// Samples.
+    pub len: usize,
+}
+
+/// Samples between exact re-evaluations of a rotating phasor (the
+/// recurrence in between drifts by ~1e-16 per sample).
+const REANCHOR: usize = 1024;
+
+/// Every harmonic force of `s`: the unbalances (forward, m e Ω²) and the
+/// tones' components.
+pub fn phasors(s: &Scenario) -> Vec<Phasor> {
+    let unbalance = s.unbalance.iter().map(|u| {
+        let w = u.speed_factor * s.spin;
+        Phasor::new(
+            u.node,
+            w,
+            u.moment * w * w,
+            u.phase,
+            ForceDirection::Forward,
+        )
+    });
+    let tones = s.tones.iter().flat_map(|t| t.phasors(s.spin, s.ratio));
+    unbalance.chain(tones).collect()
+}
+
+/// The rows of Φ_r of a node's x and y DOF.
+fn node_rows(reduced: &ReducedSystem, node: usize) -> [Vec<f64>; 2] {
+    let phi = reduced.basis();
+    [0, 1].map(|d| {
+        let dof = DOF_PER_NODE * node + d;
+        (0..reduced.size()).map(|j| phi[(dof, j)]).collect()
+    })
+}
+
+/// The steady modal response Q̂ to one harmonic force.
+pub fn modal_amplitude(s: &Scenario, reduced: &ReducedSystem, p: &Phasor) -> Vec<Complex<f64>> {
+    let r = reduced.size();
+    let d = reduced.damping_at(s.spin, s.ratio);
+    let w2 = reduced.omega_squared();
+    let w = p.omega;
+    let dynamic = DMatrix::from_fn(r, r, |i, j| {
+        Complex::new(if i == j { w2[i] - w * w } else { 0.0 }, w * d[(i, j)])
+    });
+    let [x, y] = node_rows(reduced, p.node);
+    let force = DVector::from_fn(r, |j, _| p.x * x[j] + p.y * y[j]);
+    dynamic
+        .lu()
+        .solve(&force)
+        .expect("the dynamic stiffness of a damped system is regular")
+        .iter()
+        .copied()
+        .collect()
+}
+
+/// (1, iω, −ω²): displacement → the quantity, at ω (rad/s).
+fn quantity_factor(q: Quantity, omega: f64) -> Complex<f64> {
+    match q {
+        Quantity::Displacement => Complex::new(1.0, 0.0),
+        Quantity::Velocity => Complex::new(0.0, omega),
+        Quantity::Acceleration => Complex::new(-omega * omega, 0.0),
+    }
+}
+
+/// The linear response of `s` at `outputs` on `grid`: one series per output
+/// (its samples `from..len`), in the outputs' SI units.
+pub fn response(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    grid: Grid,
+    outputs: &[Output],
+) -> Result<Vec<Vec<f64>>, SimError> {
+    let mut series: Vec<Vec<f64>> = outputs
+        .iter()
+        .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
+        .collect();
+    for p in phasors(s) {
+        let q = modal_amplitude(s, reduced, &p);
+        for (o, out) in outputs.iter().zip(series.iter_mut()) {
+            let at: Complex<f64> = o.row.iter().zip(&q).map(|(c, q)| q * *c).sum();
+            add_phasor(
+                out,
+                at * quantity_factor(o.quantity, p.omega),
+                p.omega,
+                grid,
+                o.from,
+            );
+        }
+    }
+    if !s.background.is_empty() {
+        let background = background_response(s, reduced, grid, outputs)?;
+        for (out, b) in series.iter_mut().zip(background) {
+            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+        }
+    }
+    Ok(series)
+}
+
+/// out[k − from] += Re(c e^{iω t_k}) for k in from..len.
+fn add_phasor(out: &mut [f64], c: Complex<f64>, omega: f64, grid: Grid, from: usize) {
+    let step = Complex::from_polar(1.0, omega * grid.dt);
+    for (block, chunk) in out.chunks_mut(REANCHOR).enumerate() {
+        let k0 = from + block * REANCHOR;
+        let mut z = c * Complex::from_polar(1.0, omega * (grid.first_time + k0 as f64 * grid.dt));
+        for x in chunk {
+            *x += z.re;
+            z *= step;
+        }
+    }
+}
+
+/// The smallest 2^a 3^b 5^c ≥ n: an FFT length rustfft handles fast.
+fn smooth_length(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&m| {
+            let mut k = m;
+            for p in [2, 3, 5] {
+                while k.is_multiple_of(p) {
+                    k /= p;
+                }
+            }
+            k == 1
+        })
+        .expect("smooth numbers are unbounded")
+}
+
+/// The response to the background forces: drawn on a periodic grid of a
+/// smooth length ≥ `grid.len` at `grid.dt` (its sample 0 at grid sample 0),
+/// so it is their exact periodic steady state, bin by bin
+/// Y(f_k) = Σ_j H_j(f_k) X_j,k with H from the complex modes.
+fn background_response(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    grid: Grid,
+    outputs: &[Output],
+) -> Result<Vec<Vec<f64>>, SimError> {
+    let spectra = ForceSpectra::draw(&s.background, smooth_length(grid.len), grid.dt);
+    let modes = ComplexModes::new(reduced, s.spin, s.ratio)
+        .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
+    let participation: Vec<Vec<Complex<f64>>> = (spectra.inputs.iter())
+        .map(|input| modes.participation_of(&node_rows(reduced, input.node)[input.direction]))
+        .collect();
+    let observation: Vec<Vec<Complex<f64>>> = outputs
+        .iter()
+        .map(|o| modes.observation_of(&o.row))
+        .collect();
+    let lambda = modes.eigenvalues();
+    let mut spectra_out = vec![vec![Complex::new(0.0, 0.0); spectra.bins.len()]; outputs.len()];
+    let mut g = vec![Complex::new(0.0, 0.0); lambda.len()];
+    for (b, k) in spectra.bins.clone().enumerate() {
+        let omega = std::f64::consts::TAU * spectra.frequency_hz(k);
+        g.fill(Complex::new(0.0, 0.0));
+        for (input, p) in spectra.inputs.iter().zip(&participation) {
+            let f = input.spectrum[b];
+            g.iter_mut().zip(p).for_each(|(g, p)| *g += p * f);
+        }
+        let iw = Complex::new(0.0, omega);
+        g.iter_mut().zip(lambda).for_each(|(g, l)| *g /= iw - l);
+        for ((o, obs), y) in outputs.iter().zip(&observation).zip(spectra_out.iter_mut()) {
+            let at: Complex<f64> = obs.iter().zip(&g).map(|(o, g)| o * g).sum();
+            y[b] = at * quantity_factor(o.quantity, omega);
+        }
+    }
+    Ok((outputs.iter().zip(&spectra_out))
+        .map(|(o, y)| spectra.series(y)[o.from..grid.len].to_vec())
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::smooth_length;
+
+    #[test]
+    fn smooth_lengths_have_only_small_factors() {
+        assert_eq!(smooth_length(1), 1);
+        assert_eq!(smooth_length(7), 8);
+        assert_eq!(smooth_length(1001), 1024);
+        assert_eq!(smooth_length(215_041), 216_000);
+    }
+}
