@@ -1,6 +1,6 @@
-//! A rub draw whose response diverges or grows is not written: its fault
-//! parameters are drawn again (deterministically), and a dataset that keeps
-//! drawing such responses fails naming the recording.
+//! A rub draw whose response diverges, grows or penetrates too deep is not
+//! written: its fault parameters are drawn again (deterministically), and a
+//! dataset that keeps drawing such responses fails naming the recording.
 
 mod dataset_support;
 
@@ -8,16 +8,18 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use dataset_support::scratch_dir;
-use rubsim::dataset::manifest::Row;
+use rubsim::dataset::manifest::{FileEntry, Row};
 use rubsim::dataset::split::Split;
 use rubsim::dataset::{DatasetScenario, draw_attempt, record};
 
 /// `scenarios/default.toml` at the paper's Fig. 17 point (Ω1 = 2400 rpm,
 /// κ = 1.6, e1 = 0.1 mm, D = 7.5 mm, one 5° dent of A = 10 mm, kc = 2e8,
-/// ce = 0.9), rub classes only, with friction `friction` (TOML value).
-/// With μ = 0.3 this point is a friction-driven divergent whirl (blow-up at
-/// t ≈ 1.35 s, docs/simulation.md); with μ = 0 it is steady.
-fn fig17_scenario(dir: &Path, friction: &str) -> PathBuf {
+/// ce = 0.9), rub classes only, with friction `friction` (TOML value), the
+/// engine's tones and background kept. With μ = 0.3 this point is a
+/// friction-driven divergent whirl (blow-up at t ≈ 1.35 s,
+/// docs/simulation.md); with μ = 0 it is steady. `overrides` replace
+/// further keys.
+fn fig17_scenario(dir: &Path, friction: &str, overrides: &[(&str, &str)]) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = fs::read_to_string(root.join("scenarios/default.toml")).unwrap();
     let mut disk = "";
@@ -31,8 +33,12 @@ fn fig17_scenario(dir: &Path, friction: &str) -> PathBuf {
                     "disk3"
                 };
             }
+            if let Some((_, v)) = overrides.iter().find(|(k, _)| *k == key) {
+                return format!("{key} = {v}");
+            }
             let value = match key {
                 "healthy" => "0.0",
+                "speed_variation" | "ratio_variation" => "0.0",
                 "rub_multi_point" => "0.0",
                 "speed_rpm" => "2400.0",
                 "ratio" => "1.6",
@@ -62,6 +68,9 @@ fn a_diverging_rub_draw_is_drawn_again() {
     let path = fig17_scenario(
         &dir,
         "{ choice = { values = [0.3, 0.0], weights = [1.0, 1.0] } }",
+        // kc = 2e8 with μ = 0 drives the casing past the ±490 g of the
+        // default sensors now and then: keep clipped draws here.
+        &[("max_clipped_fraction", "1.0")],
     );
     let d = DatasetScenario::load(&path).unwrap();
     let friction = |index: u64, attempt: u64| -> f64 {
@@ -81,7 +90,7 @@ fn a_diverging_rub_draw_is_drawn_again() {
 #[test]
 fn a_rub_that_always_diverges_fails_naming_the_recording() {
     let dir = scratch_dir("dataset_redraw_fails");
-    let path = fig17_scenario(&dir, "0.3");
+    let path = fig17_scenario(&dir, "0.3", &[]);
     let d = DatasetScenario::load(&path).unwrap();
     let err = record(&d, 3).unwrap_err().to_string();
     println!("{err}");
@@ -92,24 +101,45 @@ fn a_rub_that_always_diverges_fails_naming_the_recording() {
     assert!(err.contains("blow-up") || err.contains("growing"), "{err}");
 }
 
-/// Recording 17 of the default scenario first draws three deep dents at a
-/// soft kc (2.99e7 N/m^1.5, μ = 0.15): the rotor ends in permanent contact
-/// with a 58 mm penetration and 432 kN peak force for a 7.1 mm clearance —
-/// far outside the local contact law. It is drawn again; the kept draw
-/// penetrates less than its clearance D.
+/// A dent 3 D deep at a soft kc (5e6 N/m^1.5, μ = 0) drives the blades
+/// far deeper than the clearance: outside the local contact law, such a
+/// draw is drawn again; the kept draw (the 1.33 D dent) penetrates less
+/// than its clearance D, and the manifest row says which draw was kept.
 #[test]
 fn a_penetration_deeper_than_the_clearance_is_drawn_again() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
-    let rec = record(&d, 17).unwrap();
+    let dir = scratch_dir("dataset_redraw_deep");
+    let path = fig17_scenario(
+        &dir,
+        "0.0",
+        &[
+            ("stiffness", "5.0e6"),
+            (
+                "dent_depth_ratio",
+                "{ choice = { values = [3.0, 1.3333333333333333], weights = [1.0, 1.0] } }",
+            ),
+        ],
+    );
+    let d = DatasetScenario::load(&path).unwrap();
+    let depth = |index: u64, attempt: u64| -> f64 {
+        let dr = draw_attempt(&d, index, attempt).unwrap();
+        dr.parameters["rub.dent0.depth_ratio"].parse().unwrap()
+    };
+    let index = (0..32).find(|&i| depth(i, 0) == 3.0).unwrap();
+    let rec = record(&d, index).unwrap();
     let label = |k: &str| -> f64 { rec.label[k].parse().unwrap() };
     let (penetration, clearance) = (label("peak_penetration_m"), label("param.rub.clearance_m"));
     println!(
-        "fault draw {}: penetration {penetration:.3e} m, D = {clearance:.3e} m",
+        "index {index}, fault draw {}: penetration {penetration:.3e} m, D = {clearance:.3e} m",
         rec.label["fault_draw"]
     );
     assert_ne!(rec.label["fault_draw"], "0");
+    assert_eq!(label("param.rub.dent0.depth_ratio"), 1.3333333333333333);
     assert!(penetration > 0.0 && penetration <= clearance);
-    let row = Row::new(&rec, "rec_000017.mcap", 0, Split::Train, &[]).unwrap();
+    let file = FileEntry {
+        path: "rec.mcap".into(),
+        sha256: String::new(),
+        bytes: 0,
+    };
+    let row = Row::new(&rec, file, None, 0, Split::Train).unwrap();
     assert_eq!(row.fault_draw.to_string(), rec.label["fault_draw"]);
 }

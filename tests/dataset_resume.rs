@@ -18,7 +18,9 @@ fn finished_files(dir: &Path) -> usize {
         d.filter(|e| {
             let name = e.as_ref().unwrap().file_name();
             let name = name.to_string_lossy();
-            name.starts_with("rec_") && name.ends_with(".mcap")
+            // A recording is finished when its measured file is there (its
+            // truth sidecar is written first).
+            name.starts_with("rec_") && name.ends_with(".mcap") && !name.ends_with(".truth.mcap")
         })
         .count()
     })

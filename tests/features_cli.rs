@@ -10,9 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-use rubsim::dataset::{DatasetScenario, record_to};
+use rubsim::dataset::{DatasetScenario, Layout, record_to};
 use rubsim::features::Settings;
-use rubsim::features::recording_rows::{DEFAULT_BLADE_COUNT, rows};
+use rubsim::features::recording_rows::rows;
+use rubsim::record::truth_path;
 
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -32,7 +33,7 @@ fn recording() -> &'static Path {
         let dir = scratch_dir("features_cli_source");
         let scenario = DatasetScenario::load(&root().join("scenarios/default.toml")).unwrap();
         let path = dir.join("draw0.mcap");
-        record_to(&scenario, 0, &path).unwrap();
+        record_to(&scenario, 0, &path, Layout::Split).unwrap();
         path
     })
 }
@@ -44,6 +45,7 @@ fn dataset(test: &str, names: &[&str]) -> PathBuf {
     fs::create_dir_all(&data).unwrap();
     for n in names {
         fs::copy(recording(), data.join(n)).unwrap();
+        fs::copy(truth_path(recording()), truth_path(&data.join(n))).unwrap();
     }
     data
 }
@@ -142,15 +144,15 @@ fn numpy_reads_the_documented_columns_and_rusts_values() {
     ] {
         assert!(units.contains(unit), "no '{unit}' in {units}");
     }
-    // A healthy draw has no rub row: the default blade count sets N f1.
+    // A healthy draw has its blades too: N f1 from the recording record's
+    // blade count and the speed series, not from the label.
     let f1 = rec.label["param.operating.speed_rpm"]
         .parse::<f64>()
         .unwrap()
         / 60.0;
-    assert_eq!(
-        expected[0].features.get("impact_expected_inner"),
-        Some(DEFAULT_BLADE_COUNT as f64 * f1)
-    );
+    let blades: f64 = rec.info["blades"].parse().unwrap();
+    let expected_impact = expected[0].features.get("impact_expected_inner").unwrap();
+    assert!((expected_impact - blades * f1).abs() < 1e-9 * blades * f1);
 }
 
 #[test]

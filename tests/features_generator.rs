@@ -1,13 +1,14 @@
 //! Generator truth through `rubsim features`: the paper's κ = 1.6 case
 //! (Ω1 = 2400 rpm, f1 = 40 Hz, f2 = 64 Hz, N = 6, one dent at 90°, A = 10 mm
-//! on D = 7.5 mm) simulated healthy and rubbing with the default sensors.
+//! on D = 7.5 mm) simulated healthy and rubbing with the default sensors
+//! and without the engine's tones and background, as in the paper.
 
 use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use rubsim::dataset::{DatasetScenario, record_to};
+use rubsim::dataset::{DatasetScenario, Layout, record_to};
 use rubsim::features::spectrum::{FrequencyBand, Spectrum};
 use rubsim::features::window::Window;
 
@@ -36,6 +37,11 @@ fn scenario_text(class: &str) -> String {
     }
     set(&mut t, "operating", "speed_rpm", 2400.0.into());
     set(&mut t, "operating", "ratio", 1.6.into());
+    set(&mut t, "operating", "speed_variation", 0.0.into());
+    set(&mut t, "operating", "ratio_variation", 0.0.into());
+    // The paper's case as the paper simulates it: no engine tones or
+    // background.
+    t.remove("engine");
     set(&mut t, "integration", "duration", 2.0.into());
     for (key, v) in [
         ("clearance", 7.5e-3),
@@ -121,7 +127,13 @@ fn kappa_1_6_impact_frequency_sidebands_and_band_power() {
         let toml_path = dir.join(format!("{file}.toml"));
         fs::write(&toml_path, scenario_text(class)).unwrap();
         let scenario = DatasetScenario::load(&toml_path).unwrap();
-        let rec = record_to(&scenario, 0, &data.join(format!("{file}.mcap"))).unwrap();
+        let rec = record_to(
+            &scenario,
+            0,
+            &data.join(format!("{file}.mcap")),
+            Layout::Split,
+        )
+        .unwrap();
         assert_eq!(rec.label["class"], class);
     }
     let kurtogram = features(&data, &dir.join("kurtogram.csv"), &[]);

@@ -8,7 +8,7 @@ use std::process::Command;
 mod python_env;
 
 use python_env::python;
-use rubsim::dataset::{DatasetScenario, record, record_to};
+use rubsim::dataset::{DatasetScenario, Layout, record, record_to};
 use rubsim::record;
 
 fn tmp(name: &str) -> PathBuf {
@@ -63,7 +63,7 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
         let path = scenario(&dir, class, &[SHORT[0], SHORT[1], (WEIGHTS, &weights)]);
         let s = DatasetScenario::load(&path).unwrap();
         let out = dir.join(format!("{class}.mcap"));
-        let rec = record_to(&s, 3, &out).unwrap();
+        let rec = record_to(&s, 3, &out, Layout::Split).unwrap();
         assert_eq!(rec.label["class"], class);
         // Round trip, bit-exact for floats.
         let back = record::read(&out).unwrap();
@@ -112,22 +112,35 @@ fn the_same_draw_gives_byte_identical_files() {
             dir.join(format!("a{index}.mcap")),
             dir.join(format!("b{index}.mcap")),
         );
-        record_to(&s, index, &a).unwrap();
-        record_to(&s, index, &b).unwrap();
-        assert_eq!(
-            std::fs::read(&a).unwrap(),
-            std::fs::read(&b).unwrap(),
-            "index {index}"
-        );
+        record_to(&s, index, &a, Layout::Split).unwrap();
+        record_to(&s, index, &b, Layout::Split).unwrap();
+        for (x, y) in [
+            (a.clone(), b.clone()),
+            (record::truth_path(&a), record::truth_path(&b)),
+        ] {
+            assert_eq!(
+                std::fs::read(&x).unwrap(),
+                std::fs::read(&y).unwrap(),
+                "index {index}"
+            );
+        }
     }
-    // A build's recordings share the nuisance but not the noise.
+    // A build's recordings share the build's nuisance (its nominal
+    // operating point, unbalance, tones, sensors) but not their own
+    // operating point, background or noise.
     let (r0, r1) = (record(&s, 0).unwrap(), record(&s, 1).unwrap());
     assert_eq!(r0.label["build"], r1.label["build"]);
-    assert_eq!(
+    for shared in [
+        "operating.build_speed_rpm",
+        "unbalance.disk4.eccentricity_m",
+    ] {
+        assert_eq!(r0.parameters[shared], r1.parameters[shared], "{shared}");
+    }
+    assert_ne!(
         r0.parameters["operating.speed_rpm"],
         r1.parameters["operating.speed_rpm"]
     );
-    assert_ne!(r0.accel[0].samples, r1.accel[0].samples);
+    assert_ne!(r0.truth[0].samples, r1.truth[0].samples);
 }
 
 #[test]
@@ -141,6 +154,10 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
             (
                 "speed_rpm = { uniform = [2100.0, 2700.0] }",
                 "speed_rpm = 2400.0",
+            ),
+            (
+                "speed_variation = { uniform = [-0.015, 0.015] }",
+                "speed_variation = 0.0",
             ),
             ("ratio = { uniform = [1.1, 1.7] }", "ratio = 1.6"),
             (
@@ -293,8 +310,13 @@ fn contacts_under_way_at_the_start_are_clipped_to_the_recording() {
     let s = DatasetScenario::load(&path).unwrap();
     let mut with_events = 0;
     for index in 0..20 {
-        let rec = record_to(&s, index, &dir.join(format!("r{index}.mcap")))
-            .unwrap_or_else(|e| panic!("index {index}: {e:#}"));
+        let rec = record_to(
+            &s,
+            index,
+            &dir.join(format!("r{index}.mcap")),
+            Layout::Split,
+        )
+        .unwrap_or_else(|e| panic!("index {index}: {e:#}"));
         assert!(
             rec.rub_events
                 .iter()

@@ -66,6 +66,33 @@ fn resonance_peaks_at_its_frequency_with_gain_q() {
     }
 }
 
+/// A mounting peaking section has its gain at its centre frequency exactly
+/// (the bilinear map is pre-warped there: 1e-9 dB), unit gain at DC (1e-6
+/// dB) and just below the Nyquist frequency (1e-3 dB), and is symmetric about the centre on a log
+/// axis for the analog prototype; the digital one keeps this to 1 % at an
+/// octave either side when the centre is far below Nyquist.
+#[test]
+fn peaking_section_has_its_gain_at_its_centre() {
+    let fs = 102_400.0;
+    for (f0, g_db, q) in [(500.0, 3.0, 1.0), (2000.0, -4.0, 2.0), (8000.0, 2.5, 0.7)] {
+        let p = Biquad::peaking(f0, g_db, q, fs);
+        let at = |f: f64| 20.0 * gain_at(&p, f, fs).log10();
+        println!(
+            "f0 {f0} Hz, {g_db} dB, Q {q}: {:.6} dB at f0, DC {:.2e} dB, octave below {:.3} dB, above {:.3} dB",
+            at(f0),
+            at(1e-3),
+            at(f0 / 2.0),
+            at(f0 * 2.0)
+        );
+        assert!((at(f0) - g_db).abs() < 1e-9);
+        assert!(at(1e-3).abs() < 1e-6);
+        assert!(at(fs / 2.0 - 1e-3).abs() < 1e-3);
+        if f0 < 0.05 * fs {
+            assert!((at(f0 / 2.0) - at(f0 * 2.0)).abs() < 0.01 * g_db.abs());
+        }
+    }
+}
+
 /// Through the chain: a tone at f_r (with f_r in the passband of a
 /// 102.4 kHz recording made at 204.8 kHz) is recorded Q times larger than
 /// the truth, to 1 % (the start-up transient is excluded; anti-alias ripple

@@ -1,5 +1,9 @@
-"""Load one rubsim MCAP recording (format version 1) into numpy arrays.
+"""Load one rubsim MCAP recording (format version 2) into numpy arrays.
 
+A recording is one complete file, or a measured file (accelerometers,
+tachometers, speeds; ``NAME.mcap``) with its truth sidecar
+(``NAME.truth.mcap``: truth signals, rub events and state, label,
+parameters, scenario); ``load`` reads the sidecar too when it is there.
 Needs only numpy, mcap and mcap-protobuf-support (see tools/python_env.sh).
 Messages are read in one pass in file order with the protobuf decoder; the
 label, parameters and scenario come from the metadata records and the
@@ -17,6 +21,7 @@ Unix epoch).
 from __future__ import annotations
 
 import json
+import os
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -24,7 +29,7 @@ import numpy as np
 from mcap.reader import NonSeekingReader, SeekingReader
 from mcap_protobuf.decoder import DecoderFactory
 
-FORMAT_VERSION = "1"
+FORMAT_VERSION = "2"
 SENSOR_PREFIX = "sensor."
 SIGNAL_ROLES = ("accel", "truth", "preview")
 
@@ -52,10 +57,18 @@ class Recording:
     speeds: dict  # spool -> Signal of float64 rpm
     rub_events: list  # dicts: start_s, end_s, blade, peak_force_n, peak_penetration_m
     rub_state: Signal  # uint8 0/1 per sample, unit "1"
-    label: dict
+    info: dict  # the rubsim.recording record: dataset, index, build, blades, ...
+    label: dict  # empty for a measured file without its sidecar
     parameters: dict
     scenario: dict
     channels: dict  # topic -> channel metadata dict
+    content: str  # "complete" or "measured"
+
+
+def truth_path(path) -> str:
+    """The truth sidecar of a measured file: ``X.mcap`` -> ``X.truth.mcap``."""
+    path = str(path)
+    return (path[: -len(".mcap")] if path.endswith(".mcap") else path) + ".truth.mcap"
 
 
 def load(
@@ -63,12 +76,29 @@ def load(
     validate_crcs: bool = False,
     on_message: Optional[Callable[[str, int], None]] = None,
 ) -> Recording:
-    """Reads the recording at ``path``.
+    """Reads the recording at ``path`` (with its truth sidecar, if any).
 
     ``validate_crcs`` checks chunk and data-section CRCs while reading;
     ``on_message(topic, log_time_ns)`` is called for every message in file
     order. Raises ValueError when the file is not a well-formed recording.
     """
+    rec = load_file(path, validate_crcs, on_message)
+    if rec.content == "truth":
+        raise ValueError(f"{path}: a truth sidecar; load its measured recording")
+    sidecar = truth_path(path)
+    if rec.content == "measured" and os.path.exists(sidecar):
+        truth = load_file(sidecar, validate_crcs, on_message)
+        if truth.content != "truth" or truth.start_time_ns != rec.start_time_ns:
+            raise ValueError(f"{sidecar}: not the truth sidecar of {path}")
+        rec.truth, rec.rub_events, rec.rub_state = truth.truth, truth.rub_events, truth.rub_state
+        rec.label, rec.parameters, rec.scenario = truth.label, truth.parameters, truth.scenario
+        rec.previews.update(truth.previews)
+        rec.channels.update(truth.channels)
+    return rec
+
+
+def load_file(path, validate_crcs: bool = False, on_message=None) -> Recording:
+    """Reads one file alone: a complete, measured or truth file."""
     with open(path, "rb") as f:
         seeking = SeekingReader(f)
         summary = seeking.get_summary()
@@ -78,8 +108,13 @@ def load(
         attachments = {a.name: a.data for a in seeking.iter_attachments()}
     fmt = records.get("rubsim.format", {})
     if fmt.get("format_version") != FORMAT_VERSION:
-        raise ValueError(f"{path}: format version {fmt.get('format_version')!r}, expected 1")
-    if "scenario.json" not in attachments:
+        raise ValueError(
+            f"{path}: format version {fmt.get('format_version')!r}, expected {FORMAT_VERSION}"
+        )
+    content = fmt.get("content")
+    if content not in ("complete", "measured", "truth"):
+        raise ValueError(f"{path}: content {content!r}")
+    if content != "measured" and "scenario.json" not in attachments:
         raise ValueError(f"{path}: no scenario.json attachment")
 
     channels = {c.topic: dict(c.metadata) for c in summary.channels.values()}
@@ -100,10 +135,12 @@ def load(
         speeds={},
         rub_events=[],
         rub_state=Signal("rub_state", "1", 0.0, np.zeros(0, np.uint8)),
+        info=records.get("rubsim.recording", {}),
         label=records.get("rubsim.label", {}),
         parameters=records.get("rubsim.parameters", {}),
-        scenario=json.loads(attachments["scenario.json"]),
+        scenario=json.loads(attachments["scenario.json"]) if "scenario.json" in attachments else {},
         channels=channels,
+        content=content,
     )
     ordered = sorted(summary.channels.values(), key=lambda c: c.id)
     for topic, meta in ((c.topic, channels[c.topic]) for c in ordered):

@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Validate rubsim MCAP recordings with independent readers.
 
-For each FILE:
-  1. reads it end to end with mcap's NonSeekingReader(validate_crcs=True),
+For each FILE (a complete recording, or a measured one: its truth sidecar
+FILE.truth.mcap, if there, is validated with it):
+  1. reads each file end to end with mcap's NonSeekingReader(validate_crcs=True),
      decoding every protobuf message with mcap_protobuf's DecoderFactory
-     (via rubsim_mcap.load), and checks that log times never decrease in
+     (via rubsim_mcap.load_file), and checks that log times never decrease in
      file order and that every channel holds the count its metadata declares;
-  2. runs `pymcap-cli doctor --strict-message-order --format jsonl FILE` and
-     fails on any error or warning finding (info findings are printed);
+  2. runs `pymcap-cli doctor --strict-message-order --format jsonl` on each
+     file and fails on any error or warning finding (info findings are printed);
   3. with --out DIR, writes DIR/<file stem>/decoded.json (label, parameters,
      per-channel counts and sha256 of the little-endian array bytes) and the
      decoded arrays as raw little-endian files, so other tests can compare
@@ -51,26 +52,34 @@ def main() -> int:
 
 def validate(path: Path, out) -> list:
     problems = []
-    last = {"time": 0, "topic": None}
     counts = {}
+    sidecar = Path(rubsim_mcap.truth_path(path))
+    files = [path] + ([sidecar] if sidecar.exists() else [])
+    for f in files:
+        last = {"time": 0, "topic": None}
 
-    def on_message(topic, log_time):
-        counts[topic] = counts.get(topic, 0) + 1
-        if log_time < last["time"]:
-            problems.append(f"{topic}: log time {log_time} after {last['time']} ({last['topic']})")
-        last["time"], last["topic"] = log_time, topic
+        def on_message(topic, log_time, last=last):
+            counts[topic] = counts.get(topic, 0) + 1
+            if log_time < last["time"]:
+                problems.append(f"{f.name}: {topic}: log time {log_time} after {last['time']} ({last['topic']})")
+            last["time"], last["topic"] = log_time, topic
 
+        try:
+            rubsim_mcap.load_file(f, validate_crcs=True, on_message=on_message)
+        except Exception as exc:  # any reader failure is a validation failure
+            return [f"reading {f.name}: {type(exc).__name__}: {exc}"]
+        problems += doctor(f)
     try:
-        rec = rubsim_mcap.load(path, validate_crcs=True, on_message=on_message)
-    except Exception as exc:  # any reader failure is a validation failure
+        rec = rubsim_mcap.load(path)
+    except Exception as exc:
         return [f"reading: {type(exc).__name__}: {exc}"]
-    problems += doctor(path)
     if out is not None:
         dump(rec, counts, out / path.stem)
     if not problems:
         print(
-            f"OK   {path}: {sum(counts.values())} messages on {len(rec.channels)} channels, "
-            f"{len(rec.accel)} accel, {len(rec.truth)} truth, {len(rec.rub_events)} rub events"
+            f"OK   {path}: {len(files)} file(s), {sum(counts.values())} messages on "
+            f"{len(rec.channels)} channels, {len(rec.accel)} accel, {len(rec.truth)} truth, "
+            f"{len(rec.rub_events)} rub events"
         )
     return problems
 
@@ -129,6 +138,7 @@ def dump(rec, counts: dict, out: Path) -> None:
         files[name] = {"values": int(array.size), "sha256": hashlib.sha256(data).hexdigest()}
     decoded = {
         "start_time_ns": rec.start_time_ns,
+        "info": rec.info,
         "label": rec.label,
         "parameters": rec.parameters,
         "scenario": rec.scenario,

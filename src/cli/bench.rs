@@ -188,8 +188,9 @@ const FEATURE_COPIES: usize = 16;
 /// scenario, copies each [`FEATURE_COPIES`] times into a scratch folder and
 /// times the `rubsim features` table on 1 and 2 threads.
 fn features(repeats: usize) -> anyhow::Result<()> {
-    use crate::dataset::{Class, DatasetScenario, draw, record_to};
+    use crate::dataset::{Class, DatasetScenario, Layout, draw, record_to};
     use crate::features::Settings;
+    use crate::record::truth_path;
     let dir = std::env::temp_dir().join(format!("rubsim-bench-features-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let scenario_path = dir.join("default.toml");
@@ -201,12 +202,14 @@ fn features(repeats: usize) -> anyhow::Result<()> {
     let mut files = Vec::new();
     for index in [0, rub] {
         let source = dir.join(format!("source_{index}.mcap"));
-        record_to(&scenario, index, &source)?;
+        record_to(&scenario, index, &source, Layout::Split)?;
         for copy in 0..FEATURE_COPIES {
             let path = dir.join(format!("r{index:04}_{copy:02}.mcap"));
             std::fs::copy(&source, &path)?;
+            std::fs::copy(truth_path(&source), truth_path(&path))?;
             files.push(path);
         }
+        std::fs::remove_file(truth_path(&source))?;
         std::fs::remove_file(&source)?;
     }
     files.sort();

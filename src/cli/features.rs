@@ -16,7 +16,8 @@ use crate::features::spectrum::FrequencyBand;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// A recording (.mcap) or a folder: every *.mcap in it, sorted by name.
+    /// A recording (.mcap) or a folder: every *.mcap in it but the truth
+    /// sidecars (*.truth.mcap), sorted by name.
     input: PathBuf,
     /// Output CSV; the column list goes beside it as NAME.columns.json.
     #[arg(long)]
@@ -108,7 +109,7 @@ fn check_out(out: &Path) -> anyhow::Result<()> {
 }
 
 /// The recordings named by `input`: the file itself, or a folder's
-/// `*.mcap` files sorted by name.
+/// `*.mcap` files but the truth sidecars, sorted by name.
 pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
     if input.is_file() {
         return Ok(vec![input.to_path_buf()]);
@@ -121,7 +122,8 @@ pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
         let path = entry
             .with_context(|| format!("{}", input.display()))?
             .path();
-        if path.is_file() && path.extension().is_some_and(|e| e == "mcap") {
+        let sidecar = path.to_string_lossy().ends_with(".truth.mcap");
+        if path.is_file() && path.extension().is_some_and(|e| e == "mcap") && !sidecar {
             files.push(path);
         }
     }

@@ -9,11 +9,11 @@ use anyhow::bail;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use super::emit;
-use crate::dataset::DatasetScenario;
 use crate::dataset::generate::{Outcome, Plan, generate};
 use crate::dataset::info::{DatasetInfo, Shard};
 use crate::dataset::merge::merge;
 use crate::dataset::split::{SplitBy, SplitRatios, SplitRule};
+use crate::dataset::{DatasetScenario, Layout};
 
 #[derive(Debug, clap::Args)]
 pub struct GenerateArgs {
@@ -39,6 +39,11 @@ pub struct GenerateArgs {
     /// shift: slowest builds train, fastest test).
     #[arg(long, value_enum, default_value_t = SplitBy::Build)]
     split_by: SplitBy,
+    /// Store each recording as one file with its truth and label, instead
+    /// of a measured file (whose size never tells the class) and a truth
+    /// sidecar.
+    #[arg(long)]
+    with_truth: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -65,6 +70,11 @@ pub fn generate_cmd(a: GenerateArgs) -> anyhow::Result<()> {
             by: a.split_by,
             ratios: a.split_ratios,
         },
+        layout: if a.with_truth {
+            Layout::WithTruth
+        } else {
+            Layout::Split
+        },
     };
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
@@ -85,7 +95,11 @@ pub fn generate_cmd(a: GenerateArgs) -> anyhow::Result<()> {
     let outcome = generate(&scenario, &plan, &stop, started, &|| bar.inc(1))?;
     bar.finish_and_clear();
     match outcome {
-        Outcome::Complete { info, kept } => emit(&report(&info, kept, &plan.out)),
+        Outcome::Complete {
+            info,
+            kept,
+            replaced,
+        } => emit(&report(&info, kept, replaced, &plan.out)),
         Outcome::Interrupted { done, total } => bail!(
             "interrupted: {done} of {total} recordings are in {}; run the same command again to \
              resume (finished files are kept)",
@@ -96,17 +110,25 @@ pub fn generate_cmd(a: GenerateArgs) -> anyhow::Result<()> {
 
 pub fn merge_cmd(a: MergeArgs) -> anyhow::Result<()> {
     let info = merge(&a.out, &a.dirs)?;
-    emit(&report(&info, 0, &a.out))
+    emit(&report(&info, 0, 0, &a.out))
 }
 
 /// One line per split: recordings, builds and classes.
-fn report(info: &DatasetInfo, kept: u64, out: &std::path::Path) -> String {
+fn report(info: &DatasetInfo, kept: u64, replaced: u64, out: &std::path::Path) -> String {
     let mut t = format!(
-        "{}: {} recordings in {} ({} kept from an earlier run)\n",
+        "{}: {} recordings in {} ({} kept from an earlier run{})\n",
         info.identity.name,
         info.recordings,
         out.display(),
-        kept
+        kept,
+        if replaced > 0 {
+            format!(
+                "; {replaced} found there were another dataset's, damaged or changed since the \
+                 manifest, and were written anew"
+            )
+        } else {
+            String::new()
+        }
     );
     for (split, classes) in &info.classes_per_split {
         let builds = info.builds_per_split.get(split).copied().unwrap_or(0);

@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use super::emit;
-use crate::dataset::{DatasetScenario, record_to};
+use crate::dataset::{DatasetScenario, Layout, record_to};
 use crate::features::peaks::strongest_lines;
 use crate::features::spectrum::Spectrum;
 use crate::features::window::Window;
@@ -17,9 +17,14 @@ pub struct RecordArgs {
     /// Recording index (selects the draw; the same index gives the same file).
     #[arg(long, default_value_t = 0)]
     index: u64,
-    /// Output file (.mcap).
+    /// Output file (.mcap); its truth sidecar is written beside it
+    /// (`NAME.truth.mcap`) unless `--with-truth`.
     #[arg(long)]
     out: PathBuf,
+    /// One file with the truth and label instead of a measured file and a
+    /// truth sidecar.
+    #[arg(long)]
+    with_truth: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -47,7 +52,12 @@ pub fn record(a: RecordArgs) -> anyhow::Result<()> {
             dir.display()
         );
     }
-    let rec = record_to(&scenario, a.index, &a.out)?;
+    let layout = if a.with_truth {
+        Layout::WithTruth
+    } else {
+        Layout::Split
+    };
+    let rec = record_to(&scenario, a.index, &a.out, layout)?;
     emit(&format!(
         "{}: index {} class {} severity {} ({} contact events); wrote {}\n",
         scenario.file.name,
@@ -92,7 +102,7 @@ pub fn inspect(a: InspectArgs) -> anyhow::Result<()> {
         )?;
     }
     writeln!(t, "  rub events: {}", rec.rub_events.len())?;
-    let impact = impact_frequency_hz(&rec.parameters);
+    let impact = impact_frequency_hz(&rec);
     writeln!(t, "strongest lines (Hann window, amplitude in m/s^2):")?;
     for s in &rec.accel {
         let x: Vec<f64> = s.samples.iter().map(|v| f64::from(*v)).collect();
@@ -119,10 +129,16 @@ pub fn inspect(a: InspectArgs) -> anyhow::Result<()> {
     emit(&t)
 }
 
-/// N·f1 (Hz) from a recording's parameters.
-fn impact_frequency_hz(p: &std::collections::BTreeMap<String, String>) -> Option<f64> {
-    let get = |k: &str| p.get(k).and_then(|v| v.parse::<f64>().ok());
-    Some(get("rub.blades")? * get("operating.speed_rpm")? / 60.0).filter(|f| *f > 0.0)
+/// N·f1 (Hz) from what the measured recording holds: the blade count of
+/// its recording record and the mean of its `/speed/lp` series.
+fn impact_frequency_hz(rec: &crate::record::Recording) -> Option<f64> {
+    let blades: f64 = rec.info.get("blades")?.parse().ok()?;
+    let lp = rec
+        .speeds
+        .iter()
+        .find(|s| s.spool == "lp" && !s.rpm.is_empty())?;
+    let rpm = lp.rpm.iter().sum::<f64>() / lp.rpm.len() as f64;
+    Some(blades * rpm / 60.0).filter(|f| *f > 0.0)
 }
 
 /// Median bin amplitude within ±half Hz of f: the local floor.

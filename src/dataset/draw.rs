@@ -2,17 +2,21 @@
 //! sampled parameter and a simulation scenario.
 //!
 //! Recording `index` belongs to engine build `index / recordings_per_build`.
-//! The build's stream draws the nuisance (speeds, unbalance; sensors and
-//! tachometers are seeded per build too), so every recording of a build
-//! differs only by its class and fault parameters, drawn from streams of
-//! the recording's own index, and by its sensor noise (its own stream too,
-//! so no two recordings are copies).
+//! The build's streams draw what an engine build fixes: its nominal
+//! operating point, unbalance, tones, sensors (transducer, mount, noise
+//! density) and tachometers. The recording's own streams draw its operating
+//! point around the build's, its engine background (level and
+//! realisation), its class and fault, and its sensor noise, so no two
+//! recordings share their clean signals.
 
 use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::scenario::{DatasetScenario, Orientation};
+use rand::rngs::StdRng;
+
+use super::engine;
+use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation, RubDraw, SensorPlacement};
 use super::seeds::{Stream, rng, seed};
 use crate::input::InputError;
 use crate::sim::Scenario;
@@ -69,13 +73,19 @@ pub struct Draw {
     pub chains: Vec<crate::sensor::SensorSpec>,
 }
 
+/// Value of a parameter that does not apply to a recording's class (e.g.
+/// the rub stiffness of a healthy one): every recording carries the same
+/// parameter keys, so their number and names never tell the class.
+pub const NOT_APPLICABLE: &str = "none";
+
 /// Draws recording `index` of a dataset scenario (its first fault draw).
 pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
     draw_attempt(d, index, 0)
 }
 
 /// Draws recording `index` with fault draw `fault_draw` (0 first): the
-/// build, class and noise stay, only the fault parameters change.
+/// build, class, operating point, background and noise stay, only the
+/// fault parameters change.
 pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<Draw, InputError> {
     let f = &d.file;
     let build = index / f.recordings_per_build;
@@ -85,8 +95,11 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         v
     };
     let mut b = rng(f.seed, Stream::Build, build);
-    let speed_rpm = put("operating.speed_rpm", f.operating.speed_rpm.draw(&mut b));
-    let ratio = put("operating.ratio", f.operating.ratio.draw(&mut b));
+    let build_speed = put(
+        "operating.build_speed_rpm",
+        f.operating.speed_rpm.draw(&mut b),
+    );
+    let build_ratio = put("operating.build_ratio", f.operating.ratio.draw(&mut b));
     let unbalance: Vec<UnbalanceSpec> = f
         .unbalance
         .iter()
@@ -102,89 +115,57 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             ),
         })
         .collect();
-
-    let chains = f
-        .sensors
-        .iter()
-        .map(|s| {
-            let mut chain = s.chain.clone();
-            if let Some(density) = &s.noise_density_ug_per_rthz {
-                let v = put(
-                    &format!("sensor.{}.noise_density_ug_per_rthz", s.name),
-                    density.draw(&mut b),
-                );
-                chain.noise = Some(crate::sensor::NoiseSpec {
-                    density_ug_per_rthz: Some(v),
-                    snr_db: None,
-                    ..chain.noise.unwrap_or_default()
-                });
-            }
-            chain
-        })
+    let mut op = rng(f.seed, Stream::Operating, index);
+    let speed_rpm = put(
+        "operating.speed_rpm",
+        build_speed * (1.0 + f.operating.speed_variation.draw(&mut op)),
+    );
+    let ratio = put(
+        "operating.ratio",
+        build_ratio * (1.0 + f.operating.ratio_variation.draw(&mut op)),
+    );
+    let chains = (f.sensors.iter().enumerate())
+        .map(|(k, s)| sensor_chain(f.seed, build, k as u64, s, &mut params))
         .collect();
+    let tones = engine::draw_tones(
+        &f.engine,
+        &mut rng(f.seed, Stream::Engine, build),
+        &mut params,
+    );
+    let background = engine::draw_background(
+        &f.engine,
+        &mut rng(f.seed, Stream::Background, index),
+        &mut params,
+    );
     let class = draw_class(f, index);
-    let mut fault = match fault_draw {
-        0 => rng(f.seed, Stream::Fault, index),
-        k => rng(f.seed, Stream::FaultRedraw(k), index),
-    };
-    let r = &f.rub;
     let rub = match class {
         Class::Healthy => None,
         Class::RubSinglePoint | Class::RubMultiPoint => {
-            let clearance = put("rub.clearance_m", r.clearance.draw(&mut fault));
-            let count = match class {
-                Class::RubMultiPoint => {
-                    put("rub.dents", r.multi_point_dents.draw(&mut fault).round()) as usize
-                }
-                _ => put("rub.dents", 1.0) as usize,
+            let mut fault = match fault_draw {
+                0 => rng(f.seed, Stream::Fault, index),
+                k => rng(f.seed, Stream::FaultRedraw(k), index),
             };
-            let stiffness = put("rub.stiffness_n_per_m1.5", r.stiffness.draw(&mut fault));
-            let restitution = put("rub.restitution", r.restitution.draw(&mut fault));
-            let friction = put("rub.friction", r.friction.draw(&mut fault));
-            let dents = (0..count)
-                .map(|k| DentSpec {
-                    centre_deg: put(
-                        &format!("rub.dent{k}.centre_deg"),
-                        r.dent_centre_deg.draw(&mut fault),
-                    ),
-                    half_width_deg: put(
-                        &format!("rub.dent{k}.half_width_deg"),
-                        r.dent_half_width_deg.draw(&mut fault),
-                    ),
-                    depth: clearance
-                        * put(
-                            &format!("rub.dent{k}.depth_ratio"),
-                            r.dent_depth_ratio.draw(&mut fault),
-                        ),
-                    profile: r.dent_profile,
-                })
-                .collect();
-            Some(RubSpec {
-                blade_row: r.blade_row.clone(),
-                casing_node: r.casing_node,
-                clearance,
-                stiffness,
-                restitution,
-                friction,
-                min_impact_velocity: 0.01,
-                dents,
-            })
+            Some(draw_rub(&f.rub, class, &mut fault, &mut params))
         }
     };
+    for key in fault_keys(f) {
+        params
+            .entry(key)
+            .or_insert_with(|| NOT_APPLICABLE.to_string());
+    }
     let g = &f.integration;
+    let chain_step = 1.0 / (CHAIN_RATE_FACTOR * g.output_rate_hz);
     let file = ScenarioFile {
         name: format!("{}_{index:06}", f.name),
         model: None,
         operating: OperatingSpec { speed_rpm, ratio },
         unbalance,
-        tones: Vec::new(),
-        background: Vec::new(),
+        tones,
+        background,
         rub,
         integration: IntegrationSpec {
             steps_per_dent: g.steps_per_dent,
-            // At least 4 internal steps per output sample in every class, so a
-            // healthy and a rub draw share the sensor chain's input rate.
-            time_step: Some(0.25 / g.output_rate_hz),
+            time_step: Some(chain_step),
             settle: g.settle,
             duration: g.duration,
             output_rate_hz: g.output_rate_hz,
@@ -195,28 +176,20 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
     };
     let mut scenario = Scenario::check(file, d.model.clone(), &d.path)?;
     if let Some(rb) = scenario.rub.as_mut() {
-        if let Some(n) = r.blades {
+        if let Some(n) = f.rub.blades {
             rb.blades = n;
         }
-        // The dent rule may ask for a finer step than the 4× floor.
-        let dent_step = rb
-            .clearance
-            .narrowest_half_width()
-            .map(|beta| 2.0 * beta / scenario.spin / g.steps_per_dent as f64);
-        scenario.integration.time_step = dent_step.map(|s| s.min(0.25 / g.output_rate_hz));
+        // The dent rule may ask for a finer step than the chain's: take an
+        // integer fraction of it, so the run decimates to the chain's rate.
+        if let Some(beta) = rb.clearance.narrowest_half_width() {
+            let dent_step = 2.0 * beta / scenario.spin / g.steps_per_dent as f64;
+            let fraction = (chain_step / dent_step).ceil().max(1.0);
+            scenario.integration.time_step = Some(chain_step / fraction);
+        }
     }
     // The blade count is recorded for every class: a healthy engine has
     // its blades too, and features need N to look for N·f1.
-    let model_blades = d
-        .model
-        .blade_rows
-        .iter()
-        .find(|b| b.name == r.blade_row)
-        .map_or(0, |b| b.count);
-    params.insert(
-        "rub.blades".into(),
-        r.blades.unwrap_or(model_blades).to_string(),
-    );
+    params.insert("rub.blades".into(), blade_count(d).to_string());
     Ok(Draw {
         index,
         build,
@@ -233,6 +206,113 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         tach_seeds: [0, 1].map(|k| seed(f.seed, Stream::Tach(k), build)),
         chains,
     })
+}
+
+/// N of the rubbing blade row: the scenario's override or the model's.
+pub fn blade_count(d: &DatasetScenario) -> usize {
+    let model_blades = (d.model.blade_rows.iter())
+        .find(|b| b.name == d.file.rub.blade_row)
+        .map_or(0, |b| b.count);
+    d.file.rub.blades.unwrap_or(model_blades)
+}
+
+/// Sensor `k`'s chain for `build`: its transducer and mount variation and
+/// its noise density, drawn from the sensor's own stream.
+fn sensor_chain(
+    dataset_seed: u64,
+    build: u64,
+    k: u64,
+    s: &SensorPlacement,
+    params: &mut BTreeMap<String, String>,
+) -> crate::sensor::SensorSpec {
+    let mut r = rng(dataset_seed, Stream::Mounting(k), build);
+    let mut chain = s.variation.apply(&s.name, &s.chain, &mut r, params);
+    if let Some(density) = &s.noise_density_ug_per_rthz {
+        let v = density.draw(&mut r);
+        params.insert(
+            format!("sensor.{}.noise_density_ug_per_rthz", s.name),
+            format!("{v}"),
+        );
+        chain.noise = Some(crate::sensor::NoiseSpec {
+            density_ug_per_rthz: Some(v),
+            snr_db: None,
+            ..chain.noise.unwrap_or_default()
+        });
+    }
+    chain
+}
+
+/// The fault of a rub class, every value recorded in `params`.
+fn draw_rub(
+    r: &RubDraw,
+    class: Class,
+    fault: &mut StdRng,
+    params: &mut BTreeMap<String, String>,
+) -> RubSpec {
+    let mut put = |k: &str, v: f64| {
+        params.insert(k.to_string(), format!("{v}"));
+        v
+    };
+    let clearance = put("rub.clearance_m", r.clearance.draw(fault));
+    let count = match class {
+        Class::RubMultiPoint => put("rub.dents", r.multi_point_dents.draw(fault).round()) as usize,
+        _ => put("rub.dents", 1.0) as usize,
+    };
+    let stiffness = put("rub.stiffness_n_per_m1.5", r.stiffness.draw(fault));
+    let restitution = put("rub.restitution", r.restitution.draw(fault));
+    let friction = put("rub.friction", r.friction.draw(fault));
+    let dents = (0..count)
+        .map(|k| DentSpec {
+            centre_deg: put(
+                &format!("rub.dent{k}.centre_deg"),
+                r.dent_centre_deg.draw(fault),
+            ),
+            half_width_deg: put(
+                &format!("rub.dent{k}.half_width_deg"),
+                r.dent_half_width_deg.draw(fault),
+            ),
+            depth: clearance
+                * put(
+                    &format!("rub.dent{k}.depth_ratio"),
+                    r.dent_depth_ratio.draw(fault),
+                ),
+            profile: r.dent_profile,
+        })
+        .collect();
+    RubSpec {
+        blade_row: r.blade_row.clone(),
+        casing_node: r.casing_node,
+        clearance,
+        stiffness,
+        restitution,
+        friction,
+        min_impact_velocity: 0.01,
+        dents,
+    }
+}
+
+/// Every fault parameter key any recording of `f` can carry.
+fn fault_keys(f: &super::scenario::DatasetFile) -> Vec<String> {
+    let dents = if f.classes.rub_multi_point > 0.0 {
+        f.rub.multi_point_dents.largest().round().max(1.0) as usize
+    } else {
+        1
+    };
+    let mut keys: Vec<String> = [
+        "rub.clearance_m",
+        "rub.dents",
+        "rub.stiffness_n_per_m1.5",
+        "rub.restitution",
+        "rub.friction",
+    ]
+    .map(String::from)
+    .into();
+    for k in 0..dents {
+        for what in ["centre_deg", "half_width_deg", "depth_ratio"] {
+            keys.push(format!("rub.dent{k}.{what}"));
+        }
+    }
+    keys
 }
 
 fn draw_class(f: &super::scenario::DatasetFile, index: u64) -> Class {

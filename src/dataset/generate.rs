@@ -1,9 +1,12 @@
 //! Many recordings of a dataset scenario into one directory, in parallel,
-//! resumable: files already there are re-verified by reading them (CRC
-//! checks, index) and kept; missing ones are drawn and written. Every file
+//! resumable: recordings already there are re-verified by reading them
+//! (CRC checks; the seed, scenario, version and index they record; the
+//! earlier manifest's checksums) and kept; missing or foreign ones are
+//! drawn and written. Every file
 //! depends only on (scenario, index), so the result is the same whatever
 //! the thread count, the sharding or the interruptions.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -11,9 +14,9 @@ use anyhow::{Context, bail};
 use rayon::prelude::*;
 
 use super::info::{DatasetInfo, Identity, Shard};
-use super::manifest::Row;
+use super::manifest::{FileEntry, Row};
 use super::outdir::{file_name, finish, prepare};
-use super::recorder::record_to;
+use super::recorder::{Layout, record_to};
 use super::scenario::DatasetScenario;
 use super::split::{Split, SplitRule, assign};
 
@@ -30,6 +33,8 @@ pub struct Plan {
     pub shard: Option<Shard>,
     /// Split rule.
     pub split: SplitRule,
+    /// How each recording is stored.
+    pub layout: Layout,
 }
 
 /// How a run ended.
@@ -39,8 +44,11 @@ pub enum Outcome {
     Complete {
         /// The final description.
         info: Box<DatasetInfo>,
-        /// Files kept from an earlier run.
+        /// Recordings kept from an earlier run.
         kept: u64,
+        /// Recordings found in the folder but not kept (another dataset's,
+        /// damaged, or differing from the earlier manifest): written anew.
+        replaced: u64,
     },
     /// `stop` was raised: `done` of `total` files exist, no manifest yet.
     Interrupted {
@@ -71,8 +79,10 @@ pub fn generate(
     if plan.jobs == 0 {
         bail!("--jobs 0: allowed: 1 or more worker threads");
     }
-    let identity = Identity::new(d, plan.count, plan.shard, plan.split)?;
+    let identity = Identity::new(d, plan.count, plan.shard, plan.split, plan.layout)?;
+    let scenario_hash = identity.scenario_sha256.clone();
     let base = DatasetInfo::new(d, identity)?;
+    let earlier = earlier_rows(&plan.out);
     prepare(&plan.out, &base)?;
     let splits = assign(d, plan.split, plan.count)?;
     let split_of = |index: u64| splits[(index / d.file.recordings_per_build) as usize];
@@ -80,11 +90,21 @@ pub fn generate(
         .num_threads(plan.jobs)
         .build()?;
     let all = indices(plan);
+    let expect = Expected {
+        scenario_sha256: &scenario_hash,
+        layout: plan.layout,
+        earlier: &earlier,
+    };
     let existing: Vec<(u64, Option<Row>)> = pool.install(|| {
         all.par_iter()
-            .map(|&i| (i, verified(&plan.out, d, i, split_of(i))))
+            .map(|&i| (i, verified(&plan.out, d, i, split_of(i), &expect)))
             .collect()
     });
+    let replaced = all
+        .iter()
+        .zip(&existing)
+        .filter(|(i, (_, row))| row.is_none() && present(&plan.out, **i))
+        .count() as u64;
     let mut rows: Vec<Row> = existing.iter().filter_map(|(_, r)| r.clone()).collect();
     let todo: Vec<u64> = existing
         .iter()
@@ -100,7 +120,7 @@ pub fn generate(
                 if stop.load(Ordering::SeqCst) || failed.load(Ordering::SeqCst) {
                     return Ok(None);
                 }
-                let row = write_one(&plan.out, d, i, split_of(i));
+                let row = write_one(&plan.out, d, i, split_of(i), plan.layout);
                 failed.fetch_or(row.is_err(), Ordering::SeqCst);
                 done();
                 row.map(Some)
@@ -120,26 +140,90 @@ pub fn generate(
     Ok(Outcome::Complete {
         info: Box::new(info),
         kept,
+        replaced,
     })
 }
 
-/// The row of an existing file of recording `index`, if it reads back
-/// whole (chunk CRCs) and is that recording of this dataset.
-fn verified(out: &Path, d: &DatasetScenario, index: u64, split: Split) -> Option<Row> {
+/// What a kept recording must match.
+struct Expected<'a> {
+    scenario_sha256: &'a str,
+    layout: Layout,
+    /// Rows of the manifest an earlier complete run left, by index.
+    earlier: &'a BTreeMap<u64, Row>,
+}
+
+/// The rows of a manifest already in `out`, if it has one that reads.
+fn earlier_rows(out: &Path) -> BTreeMap<u64, Row> {
+    super::manifest::read(out)
+        .map(|rows| rows.into_iter().map(|r| (r.index, r)).collect())
+        .unwrap_or_default()
+}
+
+/// Whether recording `index`'s file is in `out` (a sidecar alone is an
+/// interrupted write, not a recording).
+fn present(out: &Path, index: u64) -> bool {
+    out.join(file_name(index)).exists()
+}
+
+/// The row of an existing recording `index`, if it reads back whole (chunk
+/// CRCs; its sidecar too), was written for this dataset (its recording
+/// record names this seed, scenario, version and index), in this layout,
+/// and matches the earlier manifest's checksums where there is one.
+fn verified(
+    out: &Path,
+    d: &DatasetScenario,
+    index: u64,
+    split: Split,
+    expect: &Expected,
+) -> Option<Row> {
     let name = file_name(index);
     let path = out.join(&name);
     let rec = crate::record::read(&path).ok()?;
-    let bytes = std::fs::read(&path).ok()?;
-    let row = Row::new(&rec, &name, d.file.seed, split, &bytes).ok()?;
-    (row.index == index).then_some(row)
+    let info = |k: &str| rec.info.get(k).map(String::as_str);
+    let own = info("seed") == Some(d.file.seed.to_string().as_str())
+        && info("scenario_sha256") == Some(expect.scenario_sha256)
+        && info("rubsim_version") == Some(env!("CARGO_PKG_VERSION"))
+        && info("index") == Some(index.to_string().as_str());
+    if !own {
+        return None;
+    }
+    let (file, truth) = entries(out, &name, expect.layout).ok()?;
+    let row = Row::new(&rec, file, truth, d.file.seed, split).ok()?;
+    let agrees = expect
+        .earlier
+        .get(&index)
+        .is_none_or(|old| old.file == row.file && old.truth == row.truth);
+    agrees.then_some(row)
+}
+
+/// The manifest entries of recording `name` in `layout`; a complete file
+/// must have no sidecar beside it, a split one must have one.
+fn entries(
+    out: &Path,
+    name: &str,
+    layout: Layout,
+) -> anyhow::Result<(FileEntry, Option<FileEntry>)> {
+    let sidecar = crate::record::truth_path(Path::new(name));
+    let sidecar = sidecar.to_string_lossy();
+    let file = FileEntry::of(out, name)?;
+    match (layout, out.join(sidecar.as_ref()).exists()) {
+        (Layout::Split, true) => Ok((file, Some(FileEntry::of(out, &sidecar)?))),
+        (Layout::WithTruth, false) => Ok((file, None)),
+        (layout, _) => bail!("{name}: not stored as {layout:?}"),
+    }
 }
 
 /// Draws, simulates and writes recording `index`; its manifest row.
-fn write_one(out: &Path, d: &DatasetScenario, index: u64, split: Split) -> anyhow::Result<Row> {
+fn write_one(
+    out: &Path,
+    d: &DatasetScenario,
+    index: u64,
+    split: Split,
+    layout: Layout,
+) -> anyhow::Result<Row> {
     let name = file_name(index);
-    let path = out.join(&name);
-    let rec = record_to(d, index, &path).with_context(|| format!("recording {index}"))?;
-    let bytes =
-        std::fs::read(&path).with_context(|| format!("{}: cannot read back", path.display()))?;
-    Row::new(&rec, &name, d.file.seed, split, &bytes)
+    let rec = record_to(d, index, &out.join(&name), layout)
+        .with_context(|| format!("recording {index}"))?;
+    let (file, truth) = entries(out, &name, layout)?;
+    Row::new(&rec, file, truth, d.file.seed, split)
 }

@@ -12,6 +12,7 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 
 use super::manifest::{Row, sha256_hex};
+use super::recorder::Layout;
 use super::scenario::DatasetScenario;
 use super::split::{SplitRule, counts_per_split};
 
@@ -82,6 +83,8 @@ pub struct Identity {
     pub shard: Option<Shard>,
     /// Split rule.
     pub split: SplitRule,
+    /// How each recording is stored.
+    pub layout: Layout,
 }
 
 impl Identity {
@@ -91,15 +94,17 @@ impl Identity {
         count: u64,
         shard: Option<Shard>,
         split: SplitRule,
+        layout: Layout,
     ) -> anyhow::Result<Identity> {
         Ok(Identity {
             rubsim_version: env!("CARGO_PKG_VERSION").into(),
             name: d.file.name.clone(),
             seed: d.file.seed,
-            scenario_sha256: sha256_hex(canonical_scenario(d)?.as_bytes()),
+            scenario_sha256: scenario_sha256(d)?,
             count,
             shard,
             split,
+            layout,
         })
     }
 
@@ -118,12 +123,15 @@ impl Identity {
     }
 }
 
-fn canonical_scenario(d: &DatasetScenario) -> anyhow::Result<String> {
+/// sha256 (hex) of the scenario as canonical JSON plus its file name: what
+/// every recording of it records, so a file can be told to belong to it.
+pub fn scenario_sha256(d: &DatasetScenario) -> anyhow::Result<String> {
     let name = d.path.file_name().map(|n| n.to_string_lossy().into_owned());
-    Ok(serde_json::to_string(&serde_json::json!({
+    let text = serde_json::to_string(&serde_json::json!({
         "file_name": name,
         "scenario": d.file,
-    }))?)
+    }))?;
+    Ok(sha256_hex(text.as_bytes()))
 }
 
 /// The whole of `dataset.json`.

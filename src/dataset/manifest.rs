@@ -9,19 +9,49 @@ use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::draw::NOT_APPLICABLE;
 use super::split::Split;
 use crate::record::Recording;
 
 /// File name of the manifest inside a dataset directory.
 pub const MANIFEST: &str = "manifest.jsonl";
 
+/// A file of the dataset as the manifest lists it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileEntry {
+    /// File name relative to the dataset directory.
+    pub path: String,
+    /// sha256 of the file (hex).
+    pub sha256: String,
+    /// File size (bytes).
+    pub bytes: u64,
+}
+
+impl FileEntry {
+    /// The entry of the file at `dir/name`, read whole.
+    pub fn of(dir: &Path, name: &str) -> anyhow::Result<FileEntry> {
+        let path = dir.join(name);
+        let bytes =
+            std::fs::read(&path).with_context(|| format!("{}: cannot read", path.display()))?;
+        Ok(FileEntry {
+            path: name.into(),
+            sha256: sha256_hex(&bytes),
+            bytes: bytes.len() as u64,
+        })
+    }
+}
+
 /// One recording of the dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Row {
     /// Recording index (selects the draw).
     pub index: u64,
-    /// File name relative to the dataset directory.
-    pub path: String,
+    /// The recording (measured, or complete with the truth).
+    #[serde(flatten)]
+    pub file: FileEntry,
+    /// Its truth sidecar (split layout); absent for complete files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<FileEntry>,
     /// Health class (`healthy`, `rub_single_point`, `rub_multi_point`).
     pub class: String,
     /// Ordinal severity 0–4 from the peak contact force.
@@ -35,33 +65,31 @@ pub struct Row {
     /// Contact events per inner-spool revolution.
     pub impacts_per_revolution: f64,
     /// Which fault draw was kept: 0 the first, k the k-th redraw after
-    /// diverging, growing or too-deep draws (0 in manifests written before
-    /// redraws existed).
-    #[serde(default)]
+    /// diverging, growing, too-deep or clipping draws.
     pub fault_draw: u64,
+    /// Samples at the ADC's end codes, all channels (1).
+    pub clipped_samples: u64,
     /// Dataset seed.
     pub seed: u64,
     /// Engine build (group id).
     pub build: u64,
     /// Split of the build.
     pub split: Split,
-    /// sha256 of the file (hex).
-    pub sha256: String,
-    /// File size (bytes).
-    pub bytes: u64,
-    /// Every sampled parameter, units in the names.
-    pub parameters: BTreeMap<String, f64>,
+    /// Every sampled parameter, units in the names; null where it does not
+    /// apply to the recording's class (the same keys in every row).
+    pub parameters: BTreeMap<String, Option<f64>>,
 }
 
 impl Row {
-    /// The row of a recording written as `path` (file `bytes`).
+    /// The row of a recording written as `file` (and `truth`).
     pub fn new(
         rec: &Recording,
-        path: &str,
+        file: FileEntry,
+        truth: Option<FileEntry>,
         seed: u64,
         split: Split,
-        bytes: &[u8],
     ) -> anyhow::Result<Row> {
+        let path = file.path.clone();
         let label = |k: &str| -> anyhow::Result<&str> {
             rec.label
                 .get(k)
@@ -78,15 +106,17 @@ impl Row {
             .iter()
             .filter_map(|(k, v)| k.strip_prefix("param.").map(|k| (k, v)))
             .map(|(k, v)| {
-                let x = v
-                    .parse()
-                    .with_context(|| format!("{path}: parameter `{k}` = {v} is not a number"))?;
+                let x = match v.as_str() {
+                    NOT_APPLICABLE => None,
+                    v => Some(v.parse().with_context(|| {
+                        format!("{path}: parameter `{k}` = {v} is not a number")
+                    })?),
+                };
                 Ok((k.to_string(), x))
             })
             .collect::<anyhow::Result<_>>()?;
         Ok(Row {
             index: label("index")?.parse()?,
-            path: path.into(),
             class: label("class")?.into(),
             severity_grade: label("severity_grade")?.parse()?,
             peak_contact_force_n: number("peak_contact_force_n")?,
@@ -94,13 +124,19 @@ impl Row {
             contact_duty_fraction: number("contact_duty_fraction")?,
             impacts_per_revolution: number("impacts_per_revolution")?,
             fault_draw: label("fault_draw")?.parse()?,
+            clipped_samples: label("clipped_samples")?.parse()?,
             seed,
             build: label("build")?.parse()?,
             split,
-            sha256: sha256_hex(bytes),
-            bytes: bytes.len() as u64,
             parameters,
+            file,
+            truth,
         })
+    }
+
+    /// Every file of the row: the recording, then its sidecar.
+    pub fn files(&self) -> impl Iterator<Item = &FileEntry> {
+        std::iter::once(&self.file).chain(&self.truth)
     }
 }
 

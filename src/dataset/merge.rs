@@ -1,7 +1,7 @@
 //! Joins complete shard directories into one dataset directory. Checks
 //! before copying anything: same dataset (identity apart from the shard),
 //! every index of 0..count exactly once, each row in its own shard, each
-//! file's size and sha256 as its manifest says. Files are copied (the
+//! file's (recording and sidecar) size and sha256 as its manifest says. Files are copied (the
 //! shards stay intact) through temporary names, so an interrupted merge
 //! can simply be run again.
 
@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 
 use super::info::DatasetInfo;
-use super::manifest::{self, Row, sha256_hex};
+use super::manifest::{self, FileEntry, Row, sha256_hex};
 use super::outdir::{finish, prepare};
 
 /// Merges the shard directories `dirs` into `out`; the final description.
@@ -46,7 +46,9 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> anyhow::Result<DatasetInfo> {
                     info.identity.shard.unwrap()
                 );
             }
-            check_file(dir, &row)?;
+            for f in row.files() {
+                check_file(dir, f)?;
+            }
             if let Some((_, other)) = rows.get(&row.index) {
                 bail!(
                     "recording {} is in both {} and {}; allowed: shards with disjoint indices",
@@ -71,7 +73,9 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> anyhow::Result<DatasetInfo> {
     }
     prepare(out, &base)?;
     for (row, dir) in rows.values() {
-        copy_file(dir, out, row)?;
+        for f in row.files() {
+            copy_file(dir, out, f)?;
+        }
     }
     let mut rows: Vec<Row> = rows.into_values().map(|(r, _)| r).collect();
     finish(out, &base, &mut rows)
@@ -95,11 +99,11 @@ fn complete_info(dir: &Path) -> anyhow::Result<DatasetInfo> {
     Ok(info)
 }
 
-/// Fails unless `dir/row.path` has the manifest's size and sha256.
-fn check_file(dir: &Path, row: &Row) -> anyhow::Result<()> {
-    let path = dir.join(&row.path);
+/// Fails unless `dir/f.path` has the manifest's size and sha256.
+fn check_file(dir: &Path, f: &FileEntry) -> anyhow::Result<()> {
+    let path = dir.join(&f.path);
     let bytes = std::fs::read(&path).with_context(|| format!("{}: cannot read", path.display()))?;
-    if bytes.len() as u64 != row.bytes || sha256_hex(&bytes) != row.sha256 {
+    if bytes.len() as u64 != f.bytes || sha256_hex(&bytes) != f.sha256 {
         bail!(
             "{}: size or sha256 differs from its manifest row (corrupted or replaced)",
             path.display()
@@ -109,13 +113,13 @@ fn check_file(dir: &Path, row: &Row) -> anyhow::Result<()> {
 }
 
 /// Copies a checked file into `out` unless an identical one is there.
-fn copy_file(dir: &Path, out: &Path, row: &Row) -> anyhow::Result<()> {
-    let target = out.join(&row.path);
-    if check_file(out, row).is_ok() {
+fn copy_file(dir: &Path, out: &Path, f: &FileEntry) -> anyhow::Result<()> {
+    let target = out.join(&f.path);
+    if check_file(out, f).is_ok() {
         return Ok(());
     }
     crate::atomic::write_with(&target, |tmp| {
-        std::fs::copy(dir.join(&row.path), tmp)
+        std::fs::copy(dir.join(&f.path), tmp)
             .map(|_| ())
             .with_context(|| format!("{}: cannot copy", target.display()))
     })

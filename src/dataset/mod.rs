@@ -2,6 +2,7 @@
 //! index, and the labelled recording of each draw.
 
 pub mod draw;
+pub mod engine;
 pub mod generate;
 pub mod info;
 pub mod manifest;
@@ -11,8 +12,9 @@ pub mod param;
 pub mod recorder;
 pub mod scenario;
 pub mod seeds;
+pub mod sensor_draw;
 pub mod split;
 
 pub use draw::{Class, Draw, draw, draw_attempt};
-pub use recorder::{record, record_to, severity_grade};
+pub use recorder::{Layout, record, record_to, severity_grade};
 pub use scenario::DatasetScenario;

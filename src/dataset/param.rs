@@ -162,6 +162,16 @@ impl Param {
         }
     }
 
+    /// The largest value the parameter can take.
+    pub fn largest(&self) -> f64 {
+        match self {
+            Param::Fixed(v) => *v,
+            Param::Drawn(Dist::Uniform([_, hi]) | Dist::LogUniform([_, hi])) => *hi,
+            Param::Drawn(Dist::Normal(n)) => n.high,
+            Param::Drawn(Dist::Choice(ch)) => ch.values.iter().copied().fold(f64::MIN, f64::max),
+        }
+    }
+
     /// Draws a value. A fixed parameter consumes no random number, so
     /// fixing one parameter leaves the draws of the others unchanged.
     pub fn draw(&self, rng: &mut StdRng) -> f64 {

@@ -1,17 +1,18 @@
-//! One draw → one labelled recording: simulate, pass every casing
-//! acceleration through its sensor chain, add tachometers, truth and the
-//! label, and write the MCAP file.
+//! One draw → one labelled recording: simulate, bring every casing
+//! acceleration to the sensor chains' rate and pass it through its chain,
+//! add tachometers, truth and the label.
 
 use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use super::draw::{Class, Draw, draw_attempt};
-use super::scenario::{DatasetScenario, Orientation};
+use super::draw::{Class, Draw, blade_count, draw_attempt};
+use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation};
 use crate::record::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
+    WriteOptions,
 };
-use crate::sensor::{acquire_seeded, tach_pulses};
+use crate::sensor::{Acquired, acquire_seeded, tach_pulses};
 use crate::sim::output::output_decimator;
 use crate::sim::scenario::{Direction, Quantity};
 use crate::sim::{ContactEvent, RawOutput, SimError, run_raw};
@@ -25,14 +26,83 @@ const SPEED_RATE_HZ: f64 = 10.0;
 /// Fault draws tried per recording before the run fails.
 const MAX_FAULT_DRAWS: u64 = 8;
 
-/// Draws, simulates and assembles recording `index`.
+/// How a dataset recording is stored.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Layout {
+    /// A measured file (accelerometers, tachometers, speeds; uncompressed,
+    /// so its size never tells the class) and its truth sidecar.
+    Split,
+    /// One file with the measured channels, the truth and the label.
+    WithTruth,
+}
+
+/// A recording's accelerometers before the ADC's verdict is read.
+struct Acquisition {
+    accel: Vec<Signal>,
+    truth: Vec<Signal>,
+    clipped: Vec<usize>,
+}
+
+/// Draws, simulates and assembles recording `index`. A rub draw that is no
+/// steady, valid contact — its response diverges or grows (a
+/// friction-driven self-excited vibration), a blade penetrates deeper than
+/// `rub.max_penetration_ratio` × D, or a channel clips more than
+/// `max_clipped_fraction` of its samples — has its fault parameters drawn
+/// again from the next redraw stream, deterministically, so the dataset
+/// holds steady, unclipped responses only (its fault distribution is the
+/// configured one conditioned on that; the label's `fault_draw` says which
+/// draw was kept). A healthy draw that clips is an error.
 pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
     let fs = d.file.integration.output_rate_hz;
     let pad_samples = (PAD_S * fs).round() as usize;
-    let (dr, raw) = simulate_steady(d, index, pad_samples as f64 / fs)?;
+    let mut last = String::new();
+    for attempt in 0..MAX_FAULT_DRAWS {
+        let dr = draw_attempt(d, index, attempt)?;
+        let raw = match run_raw(&dr.scenario, pad_samples as f64 / fs, false) {
+            Err(e @ (SimError::SelfExcited { .. } | SimError::BlowUp { .. }))
+                if dr.class != Class::Healthy =>
+            {
+                last = e.to_string();
+                continue;
+            }
+            result => result?,
+        };
+        if let Some(why) = too_deep(d, &dr, &raw.events) {
+            last = why;
+            continue;
+        }
+        let acq = acquire(d, &dr, &raw, pad_samples)?;
+        match clipping(d, &acq) {
+            Some(why) if dr.class == Class::Healthy => anyhow::bail!(
+                "recording {index} (healthy): {why}; widen the sensors' ADC range or lower the \
+                 engine background and tone levels"
+            ),
+            Some(why) => last = why,
+            None => return assemble(d, &dr, raw, acq),
+        }
+    }
+    anyhow::bail!(
+        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady, valid rub \
+         response (the last: {last}); narrow the rub stiffness, friction or dent depth ranges"
+    )
+}
+
+/// Every sensor's recorded and clean signal. The run's probes are brought
+/// to the chains' rate (`CHAIN_RATE_FACTOR` × the output rate) first: a
+/// rub run steps finer than a healthy one, and the chain must not show it.
+fn acquire(
+    d: &DatasetScenario,
+    dr: &Draw,
+    raw: &RawOutput,
+    pad_samples: usize,
+) -> anyhow::Result<Acquisition> {
     let s = &dr.scenario;
-    let fs_in = 1.0 / raw.plan.time_step;
+    let fs = d.file.integration.output_rate_hz;
     let n = (s.integration.duration * fs).round() as usize;
+    let chain_rate = CHAIN_RATE_FACTOR * fs;
+    let factor = (raw.plan.oversampling as f64 / CHAIN_RATE_FACTOR).round() as usize;
+    let to_chain_rate = output_decimator(chain_rate, factor)?;
     let keep = |x: Vec<f64>| -> Vec<f32> {
         x.into_iter()
             .skip(pad_samples)
@@ -40,7 +110,7 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
             .map(|v| v as f32)
             .collect()
     };
-    let probe = |node: usize, direction: Direction| -> &[f64] {
+    let probe = |node: usize, direction: Direction| -> Vec<f64> {
         let k = s
             .outputs
             .iter()
@@ -48,58 +118,128 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
                 p.node == node && p.direction == direction && p.quantity == Quantity::Acceleration
             })
             .expect("the draw asks for every sensor's probes");
-        &raw.probes[k]
+        if factor > 1 {
+            to_chain_rate.process(&raw.probes[k])
+        } else {
+            raw.probes[k].clone()
+        }
     };
-    let (mut accel, mut truth) = (Vec::new(), Vec::new());
+    let mut out = Acquisition {
+        accel: Vec::new(),
+        truth: Vec::new(),
+        clipped: Vec::new(),
+    };
     for (k, placement) in d.file.sensors.iter().enumerate() {
         let clean: Vec<f64> = match placement.orientation {
-            Orientation::X => probe(placement.node, Direction::X).to_vec(),
-            Orientation::Y => probe(placement.node, Direction::Y).to_vec(),
+            Orientation::X => probe(placement.node, Direction::X),
+            Orientation::Y => probe(placement.node, Direction::Y),
             Orientation::RadialDeg(deg) => {
                 let (c, sn) = (deg.to_radians().cos(), deg.to_radians().sin());
-                probe(placement.node, Direction::X)
-                    .iter()
-                    .zip(probe(placement.node, Direction::Y))
-                    .map(|(x, y)| c * x + sn * y)
-                    .collect()
+                let (x, y) = (
+                    probe(placement.node, Direction::X),
+                    probe(placement.node, Direction::Y),
+                );
+                x.iter().zip(&y).map(|(x, y)| c * x + sn * y).collect()
             }
         };
         let chain = &dr.chains[k];
-        let acq = acquire_seeded(&clean, fs_in, chain, dr.sensor_seeds[k], dr.noise_seeds[k])?;
-        let mut metadata = BTreeMap::new();
-        metadata.insert("node".into(), placement.node.to_string());
-        metadata.insert(
-            "orientation".into(),
-            serde_json::to_string(&placement.orientation)?,
-        );
-        metadata.insert("chain".into(), serde_json::to_string(chain)?);
-        metadata.insert(
+        let acq: Acquired = acquire_seeded(
+            &clean,
+            chain_rate,
+            chain,
+            dr.sensor_seeds[k],
+            dr.noise_seeds[k],
+        )?;
+        // The measured channel carries what the instrumentation engineer
+        // knows (position, direction, the chain as specified); what was
+        // drawn for this build and recording (actual resonance, mount,
+        // gain, sensitivity, noise) is truth, and goes with the clean
+        // signal: it differs from recording to recording and must not sit
+        // in the measured file for a classifier to key on.
+        let placed = [
+            ("node".to_string(), placement.node.to_string()),
+            (
+                "orientation".to_string(),
+                serde_json::to_string(&placement.orientation)?,
+            ),
+        ];
+        let mut measured = BTreeMap::from(placed.clone());
+        measured.insert("chain".into(), serde_json::to_string(&placement.chain)?);
+        let mut drawn = BTreeMap::from(placed);
+        drawn.insert("chain".into(), serde_json::to_string(chain)?);
+        drawn.insert(
             "realisation".into(),
             serde_json::to_string(&acq.realisation)?,
         );
-        metadata.insert("clipped_samples".into(), acq.clipped.to_string());
-        accel.push(Signal {
+        out.clipped.push(at_end_codes(
+            &acq.counts[pad_samples..pad_samples + n],
+            chain,
+        ));
+        out.accel.push(Signal {
             name: placement.name.clone(),
             unit: "m/s^2".into(),
             sample_rate_hz: fs,
             samples: keep(acq.samples),
-            metadata: metadata.clone(),
+            metadata: measured,
         });
-        truth.push(Signal {
+        out.truth.push(Signal {
             name: format!("{}_clean", placement.name),
             unit: "m/s^2".into(),
             sample_rate_hz: fs,
             samples: keep(acq.truth),
-            metadata,
+            metadata: drawn,
         });
     }
+    Ok(out)
+}
+
+/// Samples of `counts` at either end code of the chain's ADC: the clipped
+/// ones (and, rarely, one that rounded exactly onto an end code).
+fn at_end_codes(counts: &[i32], chain: &crate::sensor::SensorSpec) -> usize {
+    let top = (1i64 << (chain.adc.bits - 1)) - 1;
+    let bottom = -(1i64 << (chain.adc.bits - 1));
+    (counts.iter())
+        .filter(|&&c| i64::from(c) >= top || i64::from(c) <= bottom)
+        .count()
+}
+
+/// Why the acquisition clips too much, if it does.
+fn clipping(d: &DatasetScenario, acq: &Acquisition) -> Option<String> {
+    let limit = d.file.max_clipped_fraction;
+    (acq.accel.iter().zip(&acq.clipped))
+        .find(|(s, c)| **c as f64 > limit * s.samples.len() as f64)
+        .map(|(s, c)| {
+            format!(
+                "{}: {c} of {} samples clipped, more than max_clipped_fraction = {limit}",
+                s.name,
+                s.samples.len()
+            )
+        })
+}
+
+/// The recording of a kept draw.
+fn assemble(
+    d: &DatasetScenario,
+    dr: &Draw,
+    raw: RawOutput,
+    acq: Acquisition,
+) -> anyhow::Result<Recording> {
+    let s = &dr.scenario;
+    let fs = d.file.integration.output_rate_hz;
+    let pad_samples = (PAD_S * fs).round() as usize;
+    let n = (s.integration.duration * fs).round() as usize;
+    let mut truth = acq.truth;
     let decimator = output_decimator(fs, raw.plan.oversampling)?;
     for (axis, series) in ["x", "y"].iter().zip(&raw.rub_force) {
         truth.push(Signal {
             name: format!("rub_force_{axis}"),
             unit: "N".into(),
             sample_rate_hz: fs,
-            samples: keep(decimator.process(series)),
+            samples: (decimator.process(series).into_iter())
+                .skip(pad_samples)
+                .take(n)
+                .map(|v| v as f32)
+                .collect(),
             metadata: BTreeMap::from([(
                 "meaning".into(),
                 "total blade-casing force on the rotor".into(),
@@ -130,12 +270,22 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
         })
         .collect();
     let state = contact_state(&raw.events, fs, n);
-    let label = label(&dr, &raw.events, &state, s.spin, duration);
+    let mut label = label(dr, &raw.events, &state, s.spin, duration);
+    for (signal, clipped) in acq.accel.iter().zip(&acq.clipped) {
+        label.insert(
+            format!("clipped_samples.{}", signal.name),
+            clipped.to_string(),
+        );
+    }
+    label.insert(
+        "clipped_samples".into(),
+        acq.clipped.iter().sum::<usize>().to_string(),
+    );
     let mut parameters = dr.parameters.clone();
-    parameters.insert("index".into(), index.to_string());
+    parameters.insert("index".into(), dr.index.to_string());
     Ok(Recording {
         start_time_ns: DEFAULT_START_TIME_NS,
-        accel,
+        accel: acq.accel,
         truth,
         tach,
         speeds,
@@ -156,47 +306,36 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
             sample_rate_hz: fs,
             in_contact: state,
         },
+        info: info(d, dr)?,
         label,
         parameters,
         scenario_json: serde_json::to_string_pretty(&serde_json::json!({
             "dataset": d.file,
             "dataset_file": d.path.file_name().map(|n| n.to_string_lossy().into_owned()),
-            "index": index,
+            "index": dr.index,
             "simulation": dr.scenario.file,
         }))?,
     })
 }
 
-/// The draw of recording `index` and its response. A rub draw that is no
-/// steady, valid contact — its response diverges or grows (a friction-driven
-/// self-excited vibration), or a blade penetrates deeper than
-/// `rub.max_penetration_ratio` × D — has its fault parameters drawn again
-/// from the next redraw stream, deterministically, so the dataset holds
-/// steady responses only (its fault distribution is the configured one
-/// conditioned on that; the label's `fault_draw` says which draw was kept).
-fn simulate_steady(d: &DatasetScenario, index: u64, pad: f64) -> anyhow::Result<(Draw, RawOutput)> {
-    let mut last = String::new();
-    for attempt in 0..MAX_FAULT_DRAWS {
-        let dr = draw_attempt(d, index, attempt)?;
-        last = match run_raw(&dr.scenario, pad, false) {
-            Err(e @ (SimError::SelfExcited { .. } | SimError::BlowUp { .. }))
-                if dr.class != Class::Healthy =>
-            {
-                e.to_string()
-            }
-            result => {
-                let raw = result?;
-                match too_deep(d, &dr, &raw.events) {
-                    Some(why) => why,
-                    None => return Ok((dr, raw)),
-                }
-            }
-        };
-    }
-    anyhow::bail!(
-        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady, valid rub \
-         response (the last: {last}); narrow the rub stiffness, friction or dent depth ranges"
-    )
+/// The measured file's `rubsim.recording` record: what the monitoring
+/// system knows whatever the engine's health.
+fn info(d: &DatasetScenario, dr: &Draw) -> anyhow::Result<BTreeMap<String, String>> {
+    Ok(BTreeMap::from([
+        ("dataset".to_string(), d.file.name.clone()),
+        ("index".to_string(), dr.index.to_string()),
+        ("build".to_string(), dr.build.to_string()),
+        ("blades".to_string(), blade_count(d).to_string()),
+        ("seed".to_string(), d.file.seed.to_string()),
+        (
+            "scenario_sha256".to_string(),
+            super::info::scenario_sha256(d)?,
+        ),
+        (
+            "rubsim_version".to_string(),
+            env!("CARGO_PKG_VERSION").to_string(),
+        ),
+    ]))
 }
 
 /// Why the contact of `dr` is too deep for its clearance, if it is.
@@ -214,10 +353,18 @@ fn too_deep(d: &DatasetScenario, dr: &Draw, events: &[ContactEvent]) -> Option<S
     })
 }
 
-/// Draws, simulates and writes recording `index` to `out`.
-pub fn record_to(d: &DatasetScenario, index: u64, out: &Path) -> anyhow::Result<Recording> {
+/// Draws, simulates and writes recording `index` to `out` in `layout`.
+pub fn record_to(
+    d: &DatasetScenario,
+    index: u64,
+    out: &Path,
+    layout: Layout,
+) -> anyhow::Result<Recording> {
     let rec = record(d, index)?;
-    crate::record::write(out, &rec)?;
+    match layout {
+        Layout::Split => crate::record::write_split(out, &rec, &WriteOptions::default())?,
+        Layout::WithTruth => crate::record::write(out, &rec)?,
+    }
     Ok(rec)
 }
 

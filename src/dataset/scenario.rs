@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::engine::{self, EngineDraw};
 use super::param::Param;
+use super::sensor_draw::SensorVariation;
 use crate::input::{Checker, InputError, load_toml};
 use crate::model::Model;
 use crate::rub::DentProfile;
@@ -34,6 +36,9 @@ pub struct DatasetFile {
     pub operating: OperatingDraw,
     /// Unbalances.
     pub unbalance: Vec<UnbalanceDraw>,
+    /// The engine's tones and background.
+    #[serde(default)]
+    pub engine: EngineDraw,
     /// The rub, used by the rub classes.
     pub rub: RubDraw,
     /// Time grid.
@@ -43,6 +48,16 @@ pub struct DatasetFile {
     pub sensors: Vec<SensorPlacement>,
     /// Once-per-revolution tachometers (both spools).
     pub tach: TachSpec,
+    /// Largest fraction of a channel's samples the ADC may clip (1): a rub
+    /// draw beyond it is drawn again, a healthy one is an error (the
+    /// sensor range is too small for the engine's levels).
+    #[serde(default = "default_max_clipped_fraction")]
+    pub max_clipped_fraction: f64,
+}
+
+/// 1e-4: 5 samples of a 2 s, 25.6 kHz channel.
+fn default_max_clipped_fraction() -> f64 {
+    1e-4
 }
 
 fn default_per_build() -> u64 {
@@ -61,14 +76,27 @@ pub struct ClassWeights {
     pub rub_multi_point: f64,
 }
 
-/// Speeds.
+/// Speeds: the build's operating point, and each recording's own point
+/// around it.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OperatingDraw {
-    /// Inner-spool speed Ω1 (rpm).
+    /// Inner-spool speed Ω1 of the build (rpm).
     pub speed_rpm: Param,
-    /// Speed ratio κ = Ω2/Ω1.
+    /// Speed ratio κ = Ω2/Ω1 of the build.
     pub ratio: Param,
+    /// Relative offset of a recording's Ω1 from the build's (1), drawn per
+    /// recording: Ω1 = build Ω1 × (1 + offset). Default 0.
+    #[serde(default = "zero")]
+    pub speed_variation: Param,
+    /// Relative offset of a recording's κ from the build's (1), drawn per
+    /// recording. Default 0.
+    #[serde(default = "zero")]
+    pub ratio_variation: Param,
+}
+
+fn zero() -> Param {
+    Param::Fixed(0.0)
 }
 
 /// An unbalance.
@@ -191,6 +219,9 @@ pub struct SensorPlacement {
     /// chain's white density; absent: the chain's own noise.
     #[serde(default)]
     pub noise_density_ug_per_rthz: Option<Param>,
+    /// Transducer and mount drawn per engine build.
+    #[serde(default)]
+    pub variation: SensorVariation,
 }
 
 /// A checked dataset scenario with its model.
@@ -218,6 +249,12 @@ impl DatasetScenario {
     }
 }
 
+/// Every sensor chain of a dataset runs at this multiple of the output rate
+/// (1): the simulated acceleration is brought to it whatever the internal
+/// step, so the chain — and everything it records about itself — is the
+/// same for every class of recording.
+pub const CHAIN_RATE_FACTOR: f64 = 4.0;
+
 fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> {
     let c = Checker::new(path);
     let w = f.classes;
@@ -244,6 +281,19 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
     f.operating
         .ratio
         .check(&c, "operating.ratio", f64::MIN_POSITIVE, 100.0, "κ > 0")?;
+    for (name, p) in [
+        ("operating.speed_variation", &f.operating.speed_variation),
+        ("operating.ratio_variation", &f.operating.ratio_variation),
+    ] {
+        p.check(&c, name, -0.5, 0.5, "a relative offset from -0.5 to 0.5")?;
+    }
+    c.within(
+        "max_clipped_fraction",
+        f.max_clipped_fraction,
+        0.0,
+        1.0,
+        "0 ≤ fraction ≤ 1",
+    )?;
     for (i, u) in f.unbalance.iter().enumerate() {
         if !model.disks.iter().any(|d| d.name == u.disk) {
             let names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
@@ -342,6 +392,7 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
             ),
         ));
     }
+    engine::check(&c, &f.engine, model, 0.5 * g.output_rate_hz)?;
     if f.sensors.is_empty() {
         return Err(c.fail("sensors", "[]", "at least one sensor"));
     }
@@ -373,14 +424,15 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
                 "a node of a static component (the casing)",
             ));
         }
-        // Draws run at ≥ 4 internal steps per output sample (see `draw`).
-        s.chain.validate(4.0 * g.output_rate_hz).map_err(|e| {
-            c.fail(
-                &format!("sensors[{i}].chain"),
-                "rejected by the sensor chain",
-                &e.to_string(),
-            )
-        })?;
+        s.chain
+            .validate(CHAIN_RATE_FACTOR * g.output_rate_hz)
+            .map_err(|e| {
+                c.fail(
+                    &format!("sensors[{i}].chain"),
+                    "rejected by the sensor chain",
+                    &e.to_string(),
+                )
+            })?;
         if let Some(density) = &s.noise_density_ug_per_rthz {
             density.check(
                 &c,
@@ -390,6 +442,12 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
                 "≥ 0 (µg/√Hz)",
             )?;
         }
+        s.variation.check(
+            &c,
+            &format!("sensors[{i}]"),
+            &s.chain,
+            CHAIN_RATE_FACTOR * g.output_rate_hz,
+        )?;
         if s.chain.output_rate_hz != g.output_rate_hz {
             return Err(c.fail(
                 &format!("sensors[{i}].chain.output_rate_hz"),

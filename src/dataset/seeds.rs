@@ -11,6 +11,14 @@ use rand::rngs::StdRng;
 pub enum Stream {
     /// Nuisance of an engine build: speeds, unbalance.
     Build,
+    /// The tones of an engine build.
+    Engine,
+    /// A recording's own operating point around its build's.
+    Operating,
+    /// A recording's engine background (levels and realisation seeds).
+    Background,
+    /// A sensor channel of a build: its transducer, mount and noise density.
+    Mounting(u64),
     /// Class of one recording.
     Class,
     /// Fault parameters of one recording.
@@ -44,6 +52,10 @@ pub fn seed(dataset_seed: u64, stream: Stream, which: u64) -> u64 {
         Stream::Tach(k) => 0x2000 + k,
         Stream::Noise(k) => 0x3000 + k,
         Stream::FaultRedraw(k) => 0x4000 + k,
+        Stream::Engine => 4,
+        Stream::Operating => 5,
+        Stream::Background => 6,
+        Stream::Mounting(k) => 0x5000 + k,
     };
     mix(mix(mix(dataset_seed) ^ tag) ^ which)
 }

@@ -1,6 +1,6 @@
-//! Feature rows of one recording: the analysis [`Context`] taken from the
-//! recording's label and tach, and one [`FeatureRow`] per accelerometer
-//! channel (or per window of it).
+//! Feature rows of one recording: the analysis [`Context`] taken from what
+//! the measured recording holds (blade count, speeds, tach), and one
+//! [`FeatureRow`] per accelerometer channel (or per window of it).
 
 use anyhow::{Context as _, anyhow, bail};
 
@@ -8,11 +8,6 @@ use super::extract::{Context, Settings, extract};
 use super::feature_set::FeatureSet;
 use super::framing::Framing;
 use crate::record::{Recording, Signal};
-
-/// Blade count used when the label has no `param.rub.blades` or gives 0
-/// (healthy draws carry no rub row): the six blades of the built-in DRBC
-/// model, so healthy and rub rows share their columns.
-pub const DEFAULT_BLADE_COUNT: usize = 6;
 
 /// Shortest frame the extractor accepts (samples).
 const MIN_FRAME_SAMPLES: usize = 64;
@@ -50,17 +45,22 @@ pub struct FeatureRow {
     pub features: FeatureSet,
 }
 
-/// The analysis context of `rec`: N from `param.rub.blades` (else
-/// [`DEFAULT_BLADE_COUNT`]), f1 = `param.operating.speed_rpm` / 60 Hz,
-/// f2 = `param.operating.ratio` · f1, tach pulses of spools `lp` (inner)
-/// and `hp` (outer). The signal unit is left for the caller.
+/// The analysis context of `rec`, from what the measured recording holds
+/// whatever its class: N from the `rubsim.recording` record's `blades`,
+/// f1 and f2 from the mean of the `/speed/lp` and `/speed/hp` series (rpm
+/// / 60), the tach pulses of spools `lp` (inner) and `hp` (outer). The
+/// signal unit is left for the caller.
 pub fn context(rec: &Recording) -> anyhow::Result<Context> {
-    let blades = match rec.label.get("param.rub.blades") {
-        Some(_) => label_number::<usize>(rec, "param.rub.blades")?,
-        None => 0,
+    let blades: usize = (rec.info.get("blades"))
+        .ok_or_else(|| anyhow!("the rubsim.recording record has no 'blades'"))?
+        .parse()
+        .map_err(|_| anyhow!("rubsim.recording 'blades' is not a whole number"))?;
+    let speed_hz = |spool: &str| -> anyhow::Result<f64> {
+        let s = (rec.speeds.iter())
+            .find(|s| s.spool == spool && !s.rpm.is_empty())
+            .ok_or_else(|| anyhow!("no /speed/{spool} series"))?;
+        Ok(s.rpm.iter().sum::<f64>() / s.rpm.len() as f64 / 60.0)
     };
-    let f1 = label_number::<f64>(rec, "param.operating.speed_rpm")? / 60.0;
-    let ratio = label_number::<f64>(rec, "param.operating.ratio")?;
     let tach = |spool: &str| {
         rec.tach
             .iter()
@@ -68,30 +68,19 @@ pub fn context(rec: &Recording) -> anyhow::Result<Context> {
             .map(|t| t.pulse_times_s.clone())
     };
     Ok(Context {
-        blade_count: Some(if blades == 0 {
-            DEFAULT_BLADE_COUNT
-        } else {
-            blades
-        }),
-        inner_spool_hz: Some(f1),
-        outer_spool_hz: Some(ratio * f1),
+        blade_count: Some(blades),
+        inner_spool_hz: Some(speed_hz("lp")?),
+        outer_spool_hz: Some(speed_hz("hp")?),
         inner_tach_s: tach("lp"),
         outer_tach_s: tach("hp"),
         ..Context::default()
     })
 }
 
-fn required<'a>(rec: &'a Recording, key: &str) -> anyhow::Result<&'a str> {
-    rec.label
-        .get(key)
-        .map(String::as_str)
-        .ok_or_else(|| anyhow!("label has no '{key}'"))
-}
-
-fn label_number<T: std::str::FromStr>(rec: &Recording, key: &str) -> anyhow::Result<T> {
-    let text = required(rec, key)?;
-    text.parse()
-        .map_err(|_| anyhow!("label '{key}' = '{text}' is not a valid number"))
+/// The label value of `key`, or empty when the recording has no label
+/// (a measured file read without its truth sidecar).
+fn label_or_empty(rec: &Recording, key: &str) -> String {
+    rec.label.get(key).cloned().unwrap_or_default()
 }
 
 /// Rows of every accelerometer channel of `rec` (named `file`), in channel
@@ -109,8 +98,8 @@ pub fn rows(
         settings: settings.clone(),
         ..context(rec)?
     };
-    let class = required(rec, "class")?.to_owned();
-    let severity_grade = required(rec, "severity_grade")?.to_owned();
+    let class = label_or_empty(rec, "class");
+    let severity_grade = label_or_empty(rec, "severity_grade");
     let mut out = Vec::new();
     for signal in &rec.accel {
         let key = RowKey {

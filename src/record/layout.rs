@@ -1,8 +1,70 @@
 //! Names shared by writer and reader: topics, channel-metadata keys,
 //! metadata-record and attachment names, and the sample → log-time map.
 
+use std::path::{Path, PathBuf};
+
 /// Version of this layout, stored in the `rubsim.format` metadata record.
-pub const FORMAT_VERSION: &str = "1";
+/// 2: the `content` of a file (complete, or a measured recording with its
+/// truth sidecar) and the `rubsim.recording` record.
+pub const FORMAT_VERSION: &str = "2";
+
+/// Metadata record: facts about the recording that do not depend on its
+/// class (dataset, index, build, blade count, rubsim version): what an
+/// engine-monitoring system knows without being told the diagnosis.
+pub const RECORDING_RECORD: &str = "rubsim.recording";
+
+/// What one file holds, stored as `content` in the `rubsim.format` record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Content {
+    /// Everything in one file: measured channels, truth, label.
+    Complete,
+    /// The measured channels only (accelerometers, tachometers, speeds),
+    /// stored uncompressed so the file's size is the same for every class;
+    /// its truth sidecar is [`truth_path`] of it.
+    Measured,
+    /// The ground truth of a measured file: truth signals, rub events and
+    /// state, label, parameters and the scenario.
+    Truth,
+}
+
+impl Content {
+    /// The name stored in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Content::Complete => "complete",
+            Content::Measured => "measured",
+            Content::Truth => "truth",
+        }
+    }
+
+    /// The content named `name`, if any.
+    pub fn from_name(name: &str) -> Option<Content> {
+        [Content::Complete, Content::Measured, Content::Truth]
+            .into_iter()
+            .find(|c| c.name() == name)
+    }
+
+    /// Whether a file of this content holds the measured channels.
+    pub fn has_measured(self) -> bool {
+        self != Content::Truth
+    }
+
+    /// Whether a file of this content holds the truth and label.
+    pub fn has_truth(self) -> bool {
+        self != Content::Measured
+    }
+}
+
+/// The truth sidecar of a measured file: `rec_000001.mcap` →
+/// `rec_000001.truth.mcap`, in the same folder.
+pub fn truth_path(measured: &Path) -> PathBuf {
+    let stem = measured
+        .file_stem()
+        .map_or_else(Default::default, |s| s.to_os_string());
+    let mut name = stem;
+    name.push(".truth.mcap");
+    measured.with_file_name(name)
+}
 
 /// Metadata record: the label (class, severity, sampled parameters, seed, version).
 pub const LABEL_RECORD: &str = "rubsim.label";

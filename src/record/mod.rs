@@ -44,9 +44,10 @@ mod validate;
 mod writer;
 
 pub use error::RecordError;
+pub use layout::{Content, truth_path};
 pub use reader::{Signals, read, read_signals};
 pub use recording::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
 };
 pub use summary::{ChannelSummary, RecordingSummary, summary};
-pub use writer::{WriteOptions, write, write_with};
+pub use writer::{WriteOptions, write, write_split, write_with};

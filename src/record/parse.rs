@@ -8,7 +8,9 @@ use std::str::FromStr;
 use mcap::records::Metadata;
 
 use super::RecordError;
-use super::layout::{FORMAT_RECORD, FORMAT_VERSION, LABEL_RECORD, PARAMETERS_RECORD, key};
+use super::layout::{
+    Content, FORMAT_RECORD, FORMAT_VERSION, LABEL_RECORD, PARAMETERS_RECORD, RECORDING_RECORD, key,
+};
 
 /// The layout facts of one channel, from its metadata.
 pub(crate) struct ChannelInfo<'c> {
@@ -58,7 +60,13 @@ pub(crate) fn sensor_metadata(channel: &mcap::Channel) -> BTreeMap<String, Strin
 
 /// What the file's metadata records hold.
 pub(crate) struct FileRecords {
+    /// What the file holds.
+    pub content: Content,
+    /// `rubsim.recording` (files with the measured channels; else empty).
+    pub info: BTreeMap<String, String>,
+    /// `rubsim.label` (files with the truth; else empty).
     pub label: BTreeMap<String, String>,
+    /// `rubsim.parameters` (files with the truth; else empty).
     pub parameters: BTreeMap<String, String>,
     /// Absolute time of sample 0, ns since the Unix epoch.
     pub start_time_ns: u64,
@@ -87,15 +95,33 @@ impl FileRecords {
                 format!("format version {version}; this reader reads {FORMAT_VERSION}"),
             ));
         }
+        let content = Content::from_name(field("content")?).ok_or_else(|| {
+            format_error(
+                path,
+                format!(
+                    "{FORMAT_RECORD}: content {:?} is none of complete, measured, truth",
+                    field("content").unwrap_or("")
+                ),
+            )
+        })?;
+        let mut take_if = |wanted: bool, name: &str| {
+            if wanted {
+                take(name)
+            } else {
+                Ok(BTreeMap::new())
+            }
+        };
         Ok(Self {
+            content,
             start_time_ns: number(
                 path,
                 FORMAT_RECORD,
                 "start_time_ns",
                 field("start_time_ns")?,
             )?,
-            label: take(LABEL_RECORD)?,
-            parameters: take(PARAMETERS_RECORD)?,
+            info: take_if(content.has_measured(), RECORDING_RECORD)?,
+            label: take_if(content.has_truth(), LABEL_RECORD)?,
+            parameters: take_if(content.has_truth(), PARAMETERS_RECORD)?,
         })
     }
 }

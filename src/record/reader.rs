@@ -1,6 +1,7 @@
-//! Reads a rubsim MCAP file back into a [`Recording`]: samples bit-exact,
-//! chunk CRCs checked, every block checked for gaps and every channel for
-//! the count its metadata declares.
+//! Reads a rubsim MCAP file (a complete one, or a measured one with its
+//! truth sidecar) back into a [`Recording`]: samples bit-exact, chunk CRCs
+//! checked, every block checked for gaps and every channel for the count
+//! its metadata declares.
 
 use std::collections::HashMap;
 use std::fs;
@@ -10,11 +11,11 @@ use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOp
 use mcap::{McapError, Summary};
 use prost::Message;
 
-use super::layout::{SCENARIO_ATTACHMENT, role};
+use super::layout::{Content, SCENARIO_ATTACHMENT, role, truth_path};
 use super::messages as msg;
 use super::parse::{ChannelInfo, FileRecords, format_error, sensor_metadata};
 use super::recording::{RubEvent, RubState, Signal, SpeedSeries, TachTrain};
-use super::{RecordError, Recording};
+use super::{RecordError, Recording, summary};
 
 /// Where the messages of one channel go.
 #[derive(Clone, Copy)]
@@ -41,14 +42,75 @@ pub enum Signals {
     Measured,
 }
 
-/// Reads the whole recording at `path`.
+/// Reads the whole recording at `path`: a complete file, or a measured
+/// file with its truth sidecar ([`truth_path`]) when that exists.
 pub fn read(path: &Path) -> Result<Recording, RecordError> {
     read_signals(path, Signals::All)
 }
 
 /// Reads the recording at `path` with the sampled signals `signals`; chunk
 /// CRCs, block continuity and counts are checked on everything decoded.
+/// A measured file is read with its truth sidecar when that exists — with
+/// `Measured`, only the sidecar's label and parameters (its summary and
+/// metadata records; no message is decoded) — and alone when it does not
+/// (label, parameters and truth then stay empty). A truth sidecar alone is
+/// refused: it is read through its measured file.
 pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordError> {
+    let (mut rec, content) = read_one(path, signals)?;
+    match content {
+        Content::Complete => Ok(rec),
+        Content::Truth => Err(format_error(
+            path,
+            "a truth sidecar; read its measured recording (the same name without .truth)".into(),
+        )),
+        Content::Measured => {
+            let sidecar = truth_path(path);
+            if !sidecar.exists() {
+                return Ok(rec);
+            }
+            if signals == Signals::Measured {
+                let s = summary(&sidecar)?;
+                check_sidecar(&sidecar, s.content, s.start_time_ns, rec.start_time_ns)?;
+                (rec.label, rec.parameters) = (s.label, s.parameters);
+                return Ok(rec);
+            }
+            let (truth, content) = read_one(&sidecar, Signals::All)?;
+            check_sidecar(&sidecar, content, truth.start_time_ns, rec.start_time_ns)?;
+            rec.truth = truth.truth;
+            rec.rub_events = truth.rub_events;
+            rec.rub_state = truth.rub_state;
+            rec.label = truth.label;
+            rec.parameters = truth.parameters;
+            rec.scenario_json = truth.scenario_json;
+            Ok(rec)
+        }
+    }
+}
+
+/// A sidecar must be a truth file on the measured file's time base.
+fn check_sidecar(
+    path: &Path,
+    content: Content,
+    start: u64,
+    measured_start: u64,
+) -> Result<(), RecordError> {
+    if content != Content::Truth {
+        return Err(format_error(
+            path,
+            format!("a {} file where a truth sidecar belongs", content.name()),
+        ));
+    }
+    if start != measured_start {
+        return Err(format_error(
+            path,
+            format!("starts at {start} ns, its measured file at {measured_start} ns"),
+        ));
+    }
+    Ok(())
+}
+
+/// Reads one file, whatever its content.
+fn read_one(path: &Path, signals: Signals) -> Result<(Recording, Content), RecordError> {
     let bytes = fs::read(path).map_err(|source| RecordError::Io {
         path: path.to_owned(),
         action: "read",
@@ -57,7 +119,7 @@ pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordEr
     let summary = Summary::read(&bytes)
         .map_err(mcap_error(path, "read summary"))?
         .ok_or_else(|| format_error(path, "no summary section".into()))?;
-    let mut rec = empty_recording(path, &bytes, &summary)?;
+    let (mut rec, content) = empty_recording(path, &bytes, &summary)?;
     let mut channels: Vec<_> = summary.channels.values().collect();
     channels.sort_by_key(|c| c.id);
     let mut sinks = HashMap::new();
@@ -67,7 +129,7 @@ pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordEr
         sinks.insert(channel.id, (sink, info.count));
     }
     // A written rate is > 0 (validated), so 0 Hz means "no rub_state channel".
-    if rec.rub_state.sample_rate_hz == 0.0 {
+    if content.has_truth() && rec.rub_state.sample_rate_hz == 0.0 {
         return Err(format_error(path, "no rub_state channel".into()));
     }
     for_each_message(&bytes, |id, data| {
@@ -96,24 +158,33 @@ pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordEr
             ));
         }
     }
-    Ok(rec)
+    Ok((rec, content))
 }
 
-/// The recording with its metadata, attachment and no channels yet.
-fn empty_recording(path: &Path, bytes: &[u8], summary: &Summary) -> Result<Recording, RecordError> {
+/// The recording with its metadata, attachment (files with the truth) and
+/// no channels yet.
+fn empty_recording(
+    path: &Path,
+    bytes: &[u8],
+    summary: &Summary,
+) -> Result<(Recording, Content), RecordError> {
     let metadata = (summary.metadata_indexes.iter())
         .map(|index| mcap::read::metadata(bytes, index))
         .collect::<Result<_, _>>()
         .map_err(mcap_error(path, "read metadata"))?;
     let records = FileRecords::new(path, metadata)?;
-    let scenario = (summary.attachment_indexes.iter())
-        .find(|index| index.name == SCENARIO_ATTACHMENT)
-        .ok_or_else(|| format_error(path, format!("no {SCENARIO_ATTACHMENT} attachment")))?;
-    let scenario =
-        mcap::read::attachment(bytes, scenario).map_err(mcap_error(path, "read attachment"))?;
-    let scenario_json = String::from_utf8(scenario.data.into_owned())
-        .map_err(|_| format_error(path, format!("{SCENARIO_ATTACHMENT} is not UTF-8")))?;
-    Ok(Recording {
+    let scenario_json = if records.content.has_truth() {
+        let scenario = (summary.attachment_indexes.iter())
+            .find(|index| index.name == SCENARIO_ATTACHMENT)
+            .ok_or_else(|| format_error(path, format!("no {SCENARIO_ATTACHMENT} attachment")))?;
+        let scenario =
+            mcap::read::attachment(bytes, scenario).map_err(mcap_error(path, "read attachment"))?;
+        String::from_utf8(scenario.data.into_owned())
+            .map_err(|_| format_error(path, format!("{SCENARIO_ATTACHMENT} is not UTF-8")))?
+    } else {
+        String::new()
+    };
+    let rec = Recording {
         start_time_ns: records.start_time_ns,
         accel: Vec::new(),
         truth: Vec::new(),
@@ -124,10 +195,12 @@ fn empty_recording(path: &Path, bytes: &[u8], summary: &Summary) -> Result<Recor
             sample_rate_hz: 0.0,
             in_contact: Vec::new(),
         },
+        info: records.info,
         label: records.label,
         parameters: records.parameters,
         scenario_json,
-    })
+    };
+    Ok((rec, records.content))
 }
 
 /// Adds the empty series a channel fills to `rec`; says where it went.

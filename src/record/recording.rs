@@ -28,6 +28,9 @@ pub struct Recording {
     pub rub_events: Vec<RubEvent>,
     /// Whether any blade touches the casing, sample by sample.
     pub rub_state: RubState,
+    /// Facts that do not depend on the class (dataset, index, build, blade
+    /// count, version): the measured file's `rubsim.recording` record.
+    pub info: BTreeMap<String, String>,
     /// The file's label: class, severity, sampled parameters, seed, version.
     pub label: BTreeMap<String, String>,
     /// Flat scenario parameters (name → value with its unit in the name).

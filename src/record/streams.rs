@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use prost::{Message, Name};
 
 use super::interleave::{Messages, Timed};
-use super::layout::{self, key, role};
+use super::layout::{self, Content, key, role};
 use super::messages::{self as msg, KeyValuePair};
 use super::preview;
 use super::recording::{Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain};
@@ -21,26 +21,39 @@ pub(crate) struct Stream<'a> {
     pub messages: Messages<'a>,
 }
 
-/// Every stream of `rec`, in channel order: accel signals (each followed
-/// by its preview), truth signals (likewise), tach, speeds, rub events,
-/// rub state.
-pub(crate) fn streams<'a>(rec: &'a Recording, opts: &WriteOptions) -> Vec<Stream<'a>> {
+/// The streams of `rec` a file of `content` holds, in channel order:
+/// measured — accel signals (each followed by its preview), tach, speeds;
+/// truth — truth signals (likewise), rub events, rub state; complete —
+/// accel, truth, tach, speeds, rub events, rub state.
+pub(crate) fn streams<'a>(
+    rec: &'a Recording,
+    opts: &WriteOptions,
+    content: Content,
+) -> Vec<Stream<'a>> {
     let start = rec.start_time_ns;
-    let signals = (rec.accel.iter().map(|s| (role::ACCEL, s)))
-        .chain(rec.truth.iter().map(|s| (role::TRUTH, s)))
-        .flat_map(|(role, s)| {
+    let signals = |role: &'static str, group: &'a [Signal]| {
+        group.iter().flat_map(move |s| {
             let block = block_stream(role, s, start, opts);
             let preview = preview_stream(&block.topic, s, start, opts);
             [block, preview]
-        });
-    signals
-        .chain(rec.tach.iter().map(|t| tach_stream(t, start)))
-        .chain(rec.speeds.iter().map(|s| speed_stream(s, start)))
-        .chain([
-            events_stream(&rec.rub_events, start),
-            state_stream(&rec.rub_state, start, opts),
-        ])
-        .collect()
+        })
+    };
+    let mut out = Vec::new();
+    if content.has_measured() {
+        out.extend(signals(role::ACCEL, &rec.accel));
+    }
+    if content.has_truth() {
+        out.extend(signals(role::TRUTH, &rec.truth));
+    }
+    if content.has_measured() {
+        out.extend(rec.tach.iter().map(|t| tach_stream(t, start)));
+        out.extend(rec.speeds.iter().map(|s| speed_stream(s, start)));
+    }
+    if content.has_truth() {
+        out.push(events_stream(&rec.rub_events, start));
+        out.push(state_stream(&rec.rub_state, start, opts));
+    }
+    out
 }
 
 /// Samples per block message for a series at `rate_hz` (at least 1).

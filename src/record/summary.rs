@@ -12,16 +12,21 @@ use mcap::sans_io::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
 use mcap::{McapError, McapResult};
 
 use super::RecordError;
+use super::layout::Content;
 use super::parse::{ChannelInfo, FileRecords, format_error};
 
 /// What [`summary`] tells about a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RecordingSummary {
+    /// What the file holds.
+    pub content: Content,
     /// Absolute time of sample 0, ns since the Unix epoch.
     pub start_time_ns: u64,
-    /// The `rubsim.label` metadata record.
+    /// The `rubsim.recording` record (empty in a truth sidecar).
+    pub info: BTreeMap<String, String>,
+    /// The `rubsim.label` metadata record (empty in a measured file).
     pub label: BTreeMap<String, String>,
-    /// The `rubsim.parameters` metadata record.
+    /// The `rubsim.parameters` metadata record (empty in a measured file).
     pub parameters: BTreeMap<String, String>,
     /// Every channel, in channel-id order.
     pub channels: Vec<ChannelSummary>,
@@ -97,7 +102,9 @@ pub fn summary(path: &Path) -> Result<RecordingSummary, RecordError> {
         })
         .collect::<Result<_, RecordError>>()?;
     Ok(RecordingSummary {
+        content: records.content,
         start_time_ns: records.start_time_ns,
+        info: records.info,
         label: records.label,
         parameters: records.parameters,
         channels,

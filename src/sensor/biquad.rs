@@ -1,8 +1,8 @@
 //! Second-order IIR sections (transposed direct form II) from analog
 //! prototypes by the bilinear transform, pre-warped at the design frequency
 //! so the digital response at that frequency equals the analog one exactly.
-//! Used for the accelerometer's mounted resonance and the AC-coupling
-//! high-pass. Coefficients are normalised (a0 = 1); a first-order section
+//! Used for the accelerometer's mounted resonance, the mounting transfer
+//! (peaking sections) and the AC-coupling high-pass. Coefficients are normalised (a0 = 1); a first-order section
 //! has b2 = a2 = 0.
 
 use std::f64::consts::{FRAC_1_SQRT_2, PI};
@@ -48,6 +48,25 @@ impl Biquad {
         Self::bilinear2(
             [1.0, 0.0, 0.0],
             [1.0, 1.0 / quality_factor, 1.0],
+            frequency_hz,
+            sample_rate_hz,
+        )
+    }
+
+    /// Peaking section: H(s) = (p² + (A/Q) p + 1) / (p² + p/(A Q) + 1),
+    /// p = s/ω0, A = 10^(gain/40): unit gain at DC and far above, `gain_db`
+    /// (dB) at `frequency_hz` (Hz), bandwidth set by Q — a smooth bump or dip
+    /// of the kind a sensor mount and its bracket add to the transfer.
+    pub fn peaking(
+        frequency_hz: f64,
+        gain_db: f64,
+        quality_factor: f64,
+        sample_rate_hz: f64,
+    ) -> Self {
+        let a = 10f64.powf(gain_db / 40.0);
+        Self::bilinear2(
+            [1.0, a / quality_factor, 1.0],
+            [1.0, 1.0 / (a * quality_factor), 1.0],
             frequency_hz,
             sample_rate_hz,
         )

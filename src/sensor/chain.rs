@@ -4,14 +4,15 @@
 //!
 //! Stages, in order, all at fs_in until the decimator:
 //! 1. mounted resonance (if set), on the acceleration;
-//! 2. actual sensitivity S = S_nom (1 + ε): acceleration → volts;
-//! 3. noise and mains (if set), input-referred, converted at S_nom;
-//! 4. AC-coupling high-pass (if set);
-//! 5. anti-alias FIR and decimation to fs_out (delay compensated);
-//! 6. ADC (clip, quantise), then codes · step / S_nom → m/s²: like a real
+//! 2. mounting transfer (if set): its gain and peaking sections;
+//! 3. actual sensitivity S = S_nom (1 + ε): acceleration → volts;
+//! 4. noise and mains (if set), input-referred, converted at S_nom;
+//! 5. AC-coupling high-pass (if set);
+//! 6. anti-alias FIR and decimation to fs_out (delay compensated);
+//! 7. ADC (clip, quantise), then codes · step / S_nom → m/s²: like a real
 //!    DAQ, the scaling knows only the datasheet sensitivity.
 //!
-//! The IIR stages (1, 4) start from rest and keep their physical phase: the
+//! The IIR stages (1, 2, 5) start from rest and keep their physical phase: the
 //! record is delayed against the truth only by what a real sensor does.
 
 use rand::{RngExt, SeedableRng, rngs::StdRng};
@@ -33,7 +34,7 @@ pub struct Acquired {
     pub counts: Vec<i32>,
     /// Ground truth, m/s²: the clean input through the same anti-alias
     /// decimator (same taps, same delay compensation) and nothing else —
-    /// no sensitivity error, resonance, noise, high-pass or ADC.
+    /// no sensitivity error, resonance, mounting, noise, high-pass or ADC.
     pub truth: Vec<f64>,
     /// Output rate fs_out, Hz; sample k is at time k / fs_out. The first and
     /// last [`super::Decimator::edge_outputs`] samples of `samples` and
@@ -96,7 +97,15 @@ pub fn acquire_seeded(
         Biquad::mounted_resonance(r.frequency_hz, r.quality_factor, input_rate_hz)
             .process_in_place(&mut volts);
     }
-    volts.iter_mut().for_each(|v| *v *= actual);
+    let mut gain = actual;
+    if let Some(m) = &spec.mounting {
+        for p in &m.sections {
+            Biquad::peaking(p.frequency_hz, p.gain_db, p.quality_factor, input_rate_hz)
+                .process_in_place(&mut volts);
+        }
+        gain *= m.gain();
+    }
+    volts.iter_mut().for_each(|v| *v *= gain);
     let (density_m_s2, mains_phases_rad) = match &spec.noise {
         Some(noise) => {
             let density = white_density_m_s2(noise, rms(&truth), spec.output_rate_hz)?;

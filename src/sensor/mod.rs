@@ -30,7 +30,8 @@ pub use fir::{Decimator, lowpass_decimator};
 pub use rates::{STANDARD_OUTPUT_RATES_HZ, standard_output_rates};
 pub use realisation::SensorRealisation;
 pub use spec::{
-    AdcSpec, AntiAliasSpec, HighPassSpec, MainsSpec, NoiseSpec, ResonanceSpec, SensorSpec,
+    AdcSpec, AntiAliasSpec, HighPassSpec, MainsSpec, MountingSpec, NoiseSpec, PeakingSpec,
+    ResonanceSpec, SensorSpec,
 };
 pub use tach::{TachSpec, tach_pulses, tach_pulses_from_angle};
 

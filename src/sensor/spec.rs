@@ -25,6 +25,10 @@ pub struct SensorSpec {
     /// Mounted resonance; omitted = an ideal flat transducer.
     #[serde(default)]
     pub resonance: Option<ResonanceSpec>,
+    /// Mounting transfer between casing and sensor (gain and smooth
+    /// bumps or dips across the band); omitted = none.
+    #[serde(default)]
+    pub mounting: Option<MountingSpec>,
     /// AC coupling high-pass; omitted = DC coupled.
     #[serde(default)]
     pub high_pass: Option<HighPassSpec>,
@@ -51,6 +55,34 @@ pub struct ResonanceSpec {
     /// frequency fs_in/2 (otherwise [`SensorError::ResonanceAboveNyquist`]).
     pub frequency_hz: f64,
     /// Quality factor Q (> 0, dimensionless): gain at f_r; 10–50 is typical.
+    pub quality_factor: f64,
+}
+
+/// The transfer of the mount and the channel's gain error: a broadband
+/// gain (cable, conditioner, calibration) and peaking sections (the mount
+/// and bracket), applied to the acceleration after the mounted resonance.
+/// The DAQ still scales by the nominal sensitivity, so the recording
+/// carries them.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MountingSpec {
+    /// Broadband gain error, dB (finite, |gain| ≤ 20).
+    #[serde(default)]
+    pub gain_db: f64,
+    /// Peaking sections, in order.
+    #[serde(default)]
+    pub sections: Vec<PeakingSpec>,
+}
+
+/// One peaking section of a [`MountingSpec`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeakingSpec {
+    /// Centre frequency, Hz (> 0, below fs_in/2).
+    pub frequency_hz: f64,
+    /// Gain at the centre, dB (finite, |gain| ≤ 20).
+    pub gain_db: f64,
+    /// Quality factor (> 0): bandwidth ≈ centre / Q.
     pub quality_factor: f64,
 }
 
@@ -170,6 +202,7 @@ impl SensorSpec {
             sensitivity_v_per_m_s2,
             sensitivity_tolerance: 0.0,
             resonance: None,
+            mounting: None,
             high_pass: None,
             noise: None,
             anti_alias: AntiAliasSpec::default(),
@@ -245,6 +278,9 @@ impl SensorSpec {
                 "finite and > 0",
             )?;
         }
+        if let Some(m) = &self.mounting {
+            m.validate(nyquist_hz)?;
+        }
         if let Some(hp) = &self.high_pass {
             let passband_hz = aa.passband_hz(self.output_rate_hz);
             if !(hp.corner_hz > 0.0 && hp.corner_hz < passband_hz) {
@@ -276,6 +312,44 @@ impl SensorSpec {
             "1 to 32",
         )?;
         Ok(factor)
+    }
+}
+
+impl MountingSpec {
+    /// The linear gain 10^(gain_db/20) (1).
+    pub fn gain(&self) -> f64 {
+        10f64.powf(self.gain_db / 20.0)
+    }
+
+    /// Checks the gain and every section; `nyquist_hz` is fs_in/2 (Hz).
+    fn validate(&self, nyquist_hz: f64) -> Result<()> {
+        require(
+            self.gain_db.is_finite() && self.gain_db.abs() <= 20.0,
+            "sensor.mounting.gain_db",
+            self.gain_db,
+            "finite, from -20 to 20 (dB)",
+        )?;
+        for (i, p) in self.sections.iter().enumerate() {
+            require(
+                p.frequency_hz > 0.0 && p.frequency_hz < nyquist_hz,
+                &format!("sensor.mounting.sections[{i}].frequency_hz"),
+                p.frequency_hz,
+                &format!("> 0 and below fs_in/2 = {nyquist_hz} Hz"),
+            )?;
+            require(
+                p.gain_db.is_finite() && p.gain_db.abs() <= 20.0,
+                &format!("sensor.mounting.sections[{i}].gain_db"),
+                p.gain_db,
+                "finite, from -20 to 20 (dB)",
+            )?;
+            require(
+                p.quality_factor.is_finite() && p.quality_factor > 0.0,
+                &format!("sensor.mounting.sections[{i}].quality_factor"),
+                p.quality_factor,
+                "finite and > 0",
+            )?;
+        }
+        Ok(())
     }
 }
 

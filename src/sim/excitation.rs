@@ -350,17 +350,7 @@ pub(crate) fn check_background(
             let at = format!("background[{i}]");
             let node = c.node(&format!("{at}.node"), b.node, model.node_count())?;
             c.non_negative(&format!("{at}.rms"), b.rms, "N")?;
-            let shape = PsdShape::check(c, &format!("{at}.shape_db"), &b.shape_db)?;
-            let (_, top) = shape.band_hz();
-            if top > nyquist_hz {
-                return Err(c.fail(
-                    &format!("{at}.shape_db"),
-                    &format!("a band up to {top} Hz"),
-                    &format!(
-                        "a band below the output Nyquist frequency {nyquist_hz} Hz (integration.output_rate_hz / 2)"
-                    ),
-                ));
-            }
+            let shape = check_band(c, &format!("{at}.shape_db"), &b.shape_db, nyquist_hz)?;
             Ok(Background {
                 name: b.name.clone(),
                 node,
@@ -370,4 +360,26 @@ pub(crate) fn check_background(
             })
         })
         .collect()
+}
+
+/// Checks a PSD shape written as `field` whose band must lie below
+/// `nyquist_hz` (the output Nyquist frequency, Hz).
+pub(crate) fn check_band(
+    c: &Checker,
+    field: &str,
+    points: &[[f64; 2]],
+    nyquist_hz: f64,
+) -> Result<PsdShape, InputError> {
+    let shape = PsdShape::check(c, field, points)?;
+    let (_, top) = shape.band_hz();
+    if top > nyquist_hz {
+        return Err(c.fail(
+            field,
+            &format!("a band up to {top} Hz"),
+            &format!(
+                "a band below the output Nyquist frequency {nyquist_hz} Hz (integration.output_rate_hz / 2)"
+            ),
+        ));
+    }
+    Ok(shape)
 }

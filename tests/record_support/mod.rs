@@ -93,6 +93,7 @@ fn recording(accel: Vec<Signal>, truth: Vec<Signal>, rate_hz: f64, duration_s: f
             sample_rate_hz: rate_hz,
             in_contact,
         },
+        info: meta(&[("dataset", "synthetic"), ("index", "0"), ("blades", "6")]),
         label: meta(&[
             ("class", "rub"),
             ("severity", "moderate"),
