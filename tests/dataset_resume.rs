@@ -71,6 +71,8 @@ fn kill_9_then_rerun_equals_an_uninterrupted_run() {
         "the kill came too late to test anything"
     );
     assert!(!out.join("manifest.jsonl").exists());
+    // The killed run's lock file stays behind, unlocked: it must not block.
+    assert!(out.join(".rubsim.lock").exists());
     // What a kill can leave besides: a temporary file; and damage a kept
     // file to check that files are verified, not just counted.
     fs::write(out.join(".rec_000007.mcap.99999-0.tmp"), b"partial").unwrap();

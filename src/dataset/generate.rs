@@ -73,7 +73,7 @@ pub fn generate(
     }
     let identity = Identity::new(d, plan.count, plan.shard, plan.split)?;
     let base = DatasetInfo::new(d, identity)?;
-    prepare(&plan.out, &base)?;
+    let _lock = prepare(&plan.out, &base, "rubsim generate")?;
     let splits = assign(d, plan.split, plan.count)?;
     let split_of = |index: u64| splits[(index / d.file.recordings_per_build) as usize];
     let pool = rayon::ThreadPoolBuilder::new()

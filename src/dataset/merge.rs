@@ -69,7 +69,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf]) -> anyhow::Result<DatasetInfo> {
             &missing[..missing.len().min(8)]
         );
     }
-    prepare(out, &base)?;
+    let _lock = prepare(out, &base, "rubsim merge")?;
     for (row, dir) in rows.values() {
         copy_file(dir, out, row)?;
     }

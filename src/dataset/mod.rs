@@ -4,6 +4,7 @@
 pub mod draw;
 pub mod generate;
 pub mod info;
+pub mod lock;
 pub mod manifest;
 pub mod merge;
 pub mod outdir;

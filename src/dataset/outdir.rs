@@ -1,12 +1,14 @@
-//! The dataset directory: file names from indices only, the checks before
-//! anything is written (a file in the way, another dataset, a foreign
-//! folder), stale temporary files, and the final manifest + description.
+//! The dataset directory: file names from indices only, the lock and the
+//! checks before anything is written (another writer, a file in the way,
+//! another dataset, a foreign folder), stale temporary files, and the final
+//! manifest + description.
 
 use std::path::Path;
 
 use anyhow::{Context, bail};
 
 use super::info::DatasetInfo;
+use super::lock::{DirLock, LOCK_FILE, lock};
 use super::manifest::{MANIFEST, Row, to_jsonl};
 
 /// `rec_000123.mcap`: the file of recording `index`.
@@ -14,11 +16,14 @@ pub fn file_name(index: u64) -> String {
     format!("rec_{index:06}.mcap")
 }
 
-/// Makes `out` ready for `info`: creates it, or checks that it is empty or
-/// already holds this very dataset (then it is resumed). Writes `info`
-/// (incomplete) first so an interrupted directory is still recognised, and
-/// removes stale temporary files.
-pub fn prepare(out: &Path, info: &DatasetInfo) -> anyhow::Result<()> {
+/// Makes `out` ready for `info`: creates it, locks it for this process
+/// (`what`, e.g. `rubsim generate`, names the holder to others), and checks
+/// that it is empty or already holds this very dataset (then it is
+/// resumed). Writes `info` (incomplete) first so an interrupted directory
+/// is still recognised, and removes stale temporary files: safe only under
+/// the lock, as another writer's files in progress look the same. Keep the
+/// returned lock until the manifest is written.
+pub fn prepare(out: &Path, info: &DatasetInfo, what: &str) -> anyhow::Result<DirLock> {
     let identity = &info.identity;
     let allowed = "allowed: a new or empty directory, or one holding this same dataset";
     if out.exists() && !out.is_dir() {
@@ -33,6 +38,7 @@ pub fn prepare(out: &Path, info: &DatasetInfo) -> anyhow::Result<()> {
             out.display()
         )
     })?;
+    let held = lock(out, what)?;
     match DatasetInfo::read(out)? {
         Some(old) => {
             let diff = old.identity.differences(identity)?;
@@ -47,7 +53,10 @@ pub fn prepare(out: &Path, info: &DatasetInfo) -> anyhow::Result<()> {
         None => {
             let entries = std::fs::read_dir(out)
                 .with_context(|| format!("--out {}: cannot list", out.display()))?;
-            if entries.count() > 0 {
+            let others = entries
+                .filter(|e| e.as_ref().map_or(true, |e| e.file_name() != LOCK_FILE))
+                .count();
+            if others > 0 {
                 bail!(
                     "--out {}: not empty and has no dataset.json; {allowed} (nothing was changed)",
                     out.display()
@@ -57,7 +66,8 @@ pub fn prepare(out: &Path, info: &DatasetInfo) -> anyhow::Result<()> {
     }
     info.write(out)
         .with_context(|| format!("--out {}: cannot write", out.display()))?;
-    remove_stale_temporaries(out)
+    remove_stale_temporaries(out)?;
+    Ok(held)
 }
 
 /// Removes temporary files of interrupted writes (hidden names ending

@@ -4,12 +4,8 @@
 
 use std::fs::{self, File, OpenOptions};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::RecordError;
-
-/// Distinguishes temporary files of concurrent writes within one process.
-static NEXT_TEMP: AtomicU64 = AtomicU64::new(0);
 
 /// Creates a temporary file next to `path`, lets `write` fill it (handing
 /// the file back), syncs it and renames it to `path`. On any error the
@@ -34,14 +30,18 @@ pub(crate) fn write_atomically(
     result
 }
 
-/// `<dir>/.<name>.<pid>-<n>.tmp`: hidden, unique, on the same file system.
+/// `<dir>/.<name>.<pid>-<random>-<n>.tmp`: hidden, unique across writes,
+/// processes and hosts, on the same file system.
 fn temp_sibling(path: &Path) -> Result<PathBuf, RecordError> {
     let name = path.file_name().ok_or_else(|| RecordError::Invalid {
         path: path.to_owned(),
         what: "output path has no file name".into(),
     })?;
-    let n = NEXT_TEMP.fetch_add(1, Ordering::Relaxed);
-    let temp = format!(".{}.{}-{n}.tmp", name.to_string_lossy(), std::process::id());
+    let temp = format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        crate::atomic::unique_tag()
+    );
     Ok(path.with_file_name(temp))
 }
 
