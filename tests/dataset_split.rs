@@ -129,7 +129,11 @@ fn generated_splits_never_share_a_build_and_are_counted() {
             let speeds = |split: &str| -> Vec<f64> {
                 rows.iter()
                     .filter(|r| r["split"] == split)
-                    .map(|r| r["parameters"]["operating.speed_rpm"].as_f64().unwrap())
+                    .map(|r| {
+                        r["parameters"]["operating.build_speed_rpm"]
+                            .as_f64()
+                            .unwrap()
+                    })
                     .collect()
             };
             let max_train = speeds("train").into_iter().fold(f64::MIN, f64::max);

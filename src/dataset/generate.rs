@@ -82,8 +82,8 @@ pub fn generate(
     let identity = Identity::new(d, plan.count, plan.shard, plan.split, plan.layout)?;
     let scenario_hash = identity.scenario_sha256.clone();
     let base = DatasetInfo::new(d, identity)?;
+    let _lock = prepare(&plan.out, &base, "rubsim generate")?;
     let earlier = earlier_rows(&plan.out);
-    prepare(&plan.out, &base)?;
     let splits = assign(d, plan.split, plan.count)?;
     let split_of = |index: u64| splits[(index / d.file.recordings_per_build) as usize];
     let pool = rayon::ThreadPoolBuilder::new()

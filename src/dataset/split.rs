@@ -97,7 +97,7 @@ impl fmt::Display for SplitRule {
             ),
             SplitBy::Speed => write!(
                 f,
-                "by speed: builds ranked by inner-spool speed (ties by build id); the lowest {a} \
+                "by speed: builds ranked by their nominal inner-spool speed (ties by build id); the lowest {a} \
                  of builds train, the next {b} validation, the highest {c} test"
             ),
         }
@@ -140,7 +140,7 @@ pub fn assign(d: &DatasetScenario, rule: SplitRule, count: u64) -> anyhow::Resul
             let speeds = (0..builds)
                 .map(|b| {
                     let p = draw(d, b * per_build)?.parameters;
-                    Ok(p["operating.speed_rpm"].parse::<f64>()?)
+                    Ok(p["operating.build_speed_rpm"].parse::<f64>()?)
                 })
                 .collect::<anyhow::Result<Vec<f64>>>()?;
             Ok(rank_split(&speeds, rule.ratios))
