@@ -127,7 +127,7 @@ job_state() { # JOBID: its JobState
     scontrol -o show job "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p' | head -n 1
 }
 files() { # DIR: finished recordings in it
-    find "$1" -maxdepth 1 -name 'rec_*.mcap' 2>/dev/null | wc -l
+    find "$1" -maxdepth 1 -name 'rec_*.mcap' ! -name '*.truth.mcap' 2>/dev/null | wc -l
 }
 wait_until() { # DESCRIPTION COMMAND...: polls COMMAND every 0.05 s until the deadline
     local what=$1
