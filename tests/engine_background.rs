@@ -185,3 +185,68 @@ fn the_casing_response_equals_the_full_order_frequency_response() {
     println!("worst band {worst:.2} dB");
     assert!(worst < 1.5);
 }
+
+/// Must-show 2: the first (healthy) draw of the default dataset scenario
+/// carries every configured tone — each harmonic of every family, its
+/// frequency from the draw's own speeds — ≥ 10 dB above the median of the
+/// Hann amplitude spectrum within ±30 Hz on the channel that shows it
+/// best, and a shaped background: the standard deviation of the Welch PSD
+/// in dB over 200 Hz–9 kHz is ≥ 6 dB on every channel (white noise gives
+/// ≈ 4.3/√24 ≈ 0.9 dB with these 24 segments).
+#[test]
+fn a_healthy_default_recording_shows_its_tones_over_a_shaped_background() {
+    use rubsim::dataset::{Class, DatasetScenario, draw, record};
+    use rubsim::features::spectrum::Spectrum;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
+    let dr = draw(&d, 0).unwrap();
+    assert_eq!(dr.class, Class::Healthy);
+    let rec = record(&d, 0).unwrap();
+    let fs = rec.accel[0].sample_rate_hz;
+    let signals: Vec<Vec<f64>> = (rec.accel.iter())
+        .map(|s| s.samples.iter().map(|&v| f64::from(v)).collect())
+        .collect();
+    let spectra: Vec<Spectrum> = (signals.iter())
+        .map(|x| Spectrum::new(x, fs, Window::Hann).unwrap())
+        .collect();
+    let s = &dr.scenario;
+    let mut weakest = f64::INFINITY;
+    for tone in &s.tones {
+        let f = tone.order * tone.spool.factor(s.ratio) * s.spin / std::f64::consts::TAU;
+        let above = (spectra.iter())
+            .map(|sp| {
+                let df = sp.resolution_hz();
+                let a = sp.amplitudes();
+                let k = (f / df).round() as usize;
+                let line = a[k - 2..=k + 2].iter().copied().fold(0.0, f64::max);
+                let mut around = a[((f - 30.0) / df) as usize..((f + 30.0) / df) as usize].to_vec();
+                around.sort_by(f64::total_cmp);
+                20.0 * (line / around[around.len() / 2]).log10()
+            })
+            .fold(f64::MIN, f64::max);
+        println!(
+            "{} at {f:.1} Hz: {above:.1} dB above the local floor",
+            tone.name
+        );
+        weakest = weakest.min(above);
+    }
+    assert!(s.tones.len() >= 15, "{} tones", s.tones.len());
+    assert!(weakest >= 10.0, "weakest line {weakest:.1} dB");
+    let config = WelchConfig {
+        segments: Framing {
+            frame_len: 4096,
+            hop: 2048,
+        },
+        window: Window::Hann,
+    };
+    for (signal, x) in rec.accel.iter().zip(&signals) {
+        let psd = Psd::welch(x, fs, &config).unwrap();
+        let db: Vec<f64> = (bins_in(&psd, 200.0, 9000.0))
+            .map(|k| 10.0 * psd.density()[k].log10())
+            .collect();
+        let mean = db.iter().sum::<f64>() / db.len() as f64;
+        let std = (db.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / db.len() as f64).sqrt();
+        println!("{}: PSD std over 200 Hz–9 kHz {std:.1} dB", signal.name);
+        assert!(std >= 6.0, "{}: {std:.1} dB", signal.name);
+    }
+}

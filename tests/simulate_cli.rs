@@ -74,8 +74,20 @@ fn simulate_writes_plots_and_a_peak_table() {
     assert!(leftovers.is_empty());
 }
 
+/// A tone at node NODE, inserted before `[rub]`.
+const TONE: &str = "[[tones]]\nname = \"stage\"\nnode = NODE\nspool = \"inner\"\norder = 26.0\namplitude = 5.0\n\n[rub]";
+/// A background source of RMS `RMS` with a band up to `TOP` Hz.
+const BACKGROUND: &str = "[[background]]\nname = \"casing\"\nnode = 44\nrms = RMS\nseed = 1\nshape_db = [[50.0, 0.0], [TOP, -10.0]]\n\n[rub]";
+
 #[test]
 fn bad_scenarios_are_refused_and_write_nothing() {
+    let tone_node = TONE.replace("NODE", "99");
+    let background = |rms: &str, top: &str| BACKGROUND.replace("RMS", rms).replace("TOP", top);
+    let (negative, nan, wide) = (
+        background("-5.0", "9000.0"),
+        background("nan", "9000.0"),
+        background("5.0", "14000.0"),
+    );
     for (name, edit, expect) in [
         (
             "kc",
@@ -115,6 +127,22 @@ fn bad_scenarios_are_refused_and_write_nothing() {
             "blowup",
             ("stiffness = 4.0e7", "stiffness = 1.0e18"),
             "t = ",
+        ),
+        ("tone_node", ("[rub]", tone_node.as_str()), "tones[0].node"),
+        (
+            "background_rms",
+            ("[rub]", negative.as_str()),
+            "background[0].rms",
+        ),
+        (
+            "background_nan",
+            ("[rub]", nan.as_str()),
+            "background[0].rms",
+        ),
+        (
+            "background_band",
+            ("[rub]", wide.as_str()),
+            "below the output Nyquist frequency 12800 Hz",
         ),
     ] {
         let dir = tmp(name);

@@ -129,6 +129,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         .collect();
     let tones = engine::draw_tones(
         &f.engine,
+        &d.model,
         &mut rng(f.seed, Stream::Engine, build),
         &mut params,
     );

@@ -45,9 +45,11 @@ pub enum FamilyDirection {
 
 /// A family of tones at harmonics h = 1 … `harmonics` of `order` × the
 /// spool's speed: a stage of B blades has order B (blade-pass frequency
-/// and its rotor–stator harmonics); a gear mesh has order teeth × the
-/// gear's speed relative to its spool; 2× and 3× spool forcing have order
-/// 2 or 3 with one harmonic.
+/// and its rotor–stator harmonics) — given as `order`, or as `blade_row`,
+/// a blade row of the model whose count it takes (the rubbing row's own
+/// aerodynamic blade-pass tone sits at N·f1 in a healthy engine too); a
+/// gear mesh has order teeth × the gear's speed relative to its spool; 2×
+/// and 3× spool forcing have order 2 or 3 with one harmonic.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ToneFamilyDraw {
@@ -58,8 +60,13 @@ pub struct ToneFamilyDraw {
     pub node: usize,
     /// Spool whose speed sets the frequencies.
     pub spool: SpoolRef,
-    /// Order of harmonic 1 (multiple of the spool speed, > 0).
-    pub order: f64,
+    /// Order of harmonic 1 (multiple of the spool speed, > 0); or
+    /// `blade_row` instead.
+    #[serde(default)]
+    pub order: Option<f64>,
+    /// A blade row of the model: its blade count is the order.
+    #[serde(default)]
+    pub blade_row: Option<String>,
     /// Number of harmonics (1 to 64).
     #[serde(default = "one")]
     pub harmonics: usize,
@@ -130,13 +137,7 @@ pub(crate) fn check(
     for (i, t) in e.tones.iter().enumerate() {
         let at = format!("engine.tones[{i}]");
         c.node(&format!("{at}.node"), t.node, model.node_count())?;
-        c.within(
-            &format!("{at}.order"),
-            t.order,
-            1e-6,
-            1e4,
-            "0 < order ≤ 10000",
-        )?;
+        let order = family_order(c, &at, t, model)?;
         if !(1..=64).contains(&t.harmonics) {
             return Err(c.fail(
                 &format!("{at}.harmonics"),
@@ -151,10 +152,10 @@ pub(crate) fn check(
             .check(c, &p("harmonic_ratio"), 0.0, 10.0, "0 ≤ ratio ≤ 10")?;
         if let Some(m) = &t.modulation_depth {
             m.check(c, &p("modulation_depth"), 0.0, 1.0, "0 ≤ depth ≤ 1")?;
-            if t.order <= 1.0 {
+            if order <= 1.0 {
                 return Err(c.fail(
                     &p("order"),
-                    &t.order.to_string(),
+                    &order.to_string(),
                     "> 1 with a modulation by the spool's 1× (the sideband must stay above 0 Hz)",
                 ));
             }
@@ -170,10 +171,53 @@ pub(crate) fn check(
     Ok(())
 }
 
+/// The order of a family's harmonic 1: its `order`, or its blade row's
+/// blade count; exactly one of the two.
+fn family_order(
+    c: &Checker,
+    at: &str,
+    t: &ToneFamilyDraw,
+    model: &Model,
+) -> Result<f64, InputError> {
+    match (t.order, &t.blade_row) {
+        (Some(order), None) => {
+            c.within(
+                &format!("{at}.order"),
+                order,
+                1e-6,
+                1e4,
+                "0 < order ≤ 10000",
+            )?;
+            Ok(order)
+        }
+        (None, Some(row)) => blade_row_count(model, row).ok_or_else(|| {
+            let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
+            c.fail(
+                &format!("{at}.blade_row"),
+                &format!("\"{row}\""),
+                &format!("one of the model's blade rows [{}]", names.join(", ")),
+            )
+        }),
+        _ => Err(c.fail(
+            &format!("{at}.order"),
+            "both or neither of order and blade_row",
+            "exactly one of order (a multiple of the spool speed) and blade_row",
+        )),
+    }
+}
+
+/// The blade count of the model's blade row `name` (1).
+fn blade_row_count(model: &Model, name: &str) -> Option<f64> {
+    (model.blade_rows.iter())
+        .find(|b| b.name == name)
+        .map(|b| b.count as f64)
+}
+
 /// Draws the tones of a build from its engine stream, recording every
-/// value in `params`.
+/// value in `params`; `model` gives blade rows' counts.
 pub(crate) fn draw_tones(
     e: &EngineDraw,
+    model: &Model,
     rng: &mut StdRng,
     params: &mut BTreeMap<String, String>,
 ) -> Vec<ToneSpec> {
@@ -184,6 +228,9 @@ pub(crate) fn draw_tones(
     let uniform_angle = Param::Drawn(super::param::Dist::Uniform([0.0, 360.0]));
     let mut tones = Vec::new();
     for t in &e.tones {
+        let order = (t.order)
+            .or_else(|| blade_row_count(model, t.blade_row.as_deref()?))
+            .expect("checked: an order or a known blade row");
         let key = |what: &str| format!("engine.{}.{what}", t.name);
         let amplitude = put(key("amplitude_n"), t.amplitude_n.draw(rng));
         let ratio = put(key("harmonic_ratio"), t.harmonic_ratio.draw(rng));
@@ -211,7 +258,7 @@ pub(crate) fn draw_tones(
                 name: format!("{}_h{h}", t.name),
                 node: t.node,
                 spool: t.spool,
-                order: t.order * h as f64,
+                order: order * h as f64,
                 amplitude: amplitude * ratio.powi(h as i32 - 1),
                 phase_deg,
                 direction,

@@ -19,22 +19,31 @@ pub fn scratch_dir(test: &str) -> PathBuf {
 /// `scenarios/default.toml` with 0.25 s recorded after 0.1 s settling,
 /// written into `dir`; its path.
 pub fn short_scenario(dir: &Path) -> PathBuf {
+    scenario_with(dir, &[("settle", "0.1"), ("duration", "0.25")])
+}
+
+/// `scenarios/default.toml` with the top-level `key = value` lines of
+/// `[integration]` (or any section) given in `edits` replaced, written into
+/// `dir`; its path.
+pub fn scenario_with(dir: &Path, edits: &[(&str, &str)]) -> PathBuf {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = fs::read_to_string(root.join("scenarios/default.toml")).unwrap();
+    let mut done = vec![false; edits.len()];
     let text = text
         .lines()
         .map(|l| {
-            if l.starts_with("settle =") {
-                "settle = 0.1".to_string()
-            } else if l.starts_with("duration =") {
-                "duration = 0.25".to_string()
-            } else {
-                l.to_string()
+            let key = l.split('=').next().unwrap_or("").trim();
+            match edits.iter().position(|(k, _)| *k == key) {
+                Some(i) if !done[i] => {
+                    done[i] = true;
+                    format!("{key} = {}", edits[i].1)
+                }
+                _ => l.to_string(),
             }
         })
         .collect::<Vec<_>>()
         .join("\n");
-    assert!(text.contains("duration = 0.25") && text.contains("settle = 0.1"));
+    assert!(done.iter().all(|d| *d), "not all of {edits:?} found");
     let path = dir.join("short.toml");
     fs::write(&path, text).unwrap();
     path
