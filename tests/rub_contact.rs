@@ -4,7 +4,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use rubsim::rub::{Clearance, ContactLaw, Dent, DentProfile};
+use rubsim::rub::{Clearance, ContactLaw, Dent, DentProfile, TipGap};
 
 fn law() -> ContactLaw {
     ContactLaw {
@@ -29,7 +29,14 @@ fn friction_is_tangential_and_opposes_the_blade_tip_at_every_angle() {
         let theta = TAU * k as f64 / 72.0;
         let (er, et) = ([theta.cos(), theta.sin()], [-theta.sin(), theta.cos()]);
         let disp = [1.2e-3 * er[0], 1.2e-3 * er[1]];
-        let f = law.blade_force(&gap, theta, 250.0, disp, [0.0; 2], Some(1.0));
+        let f = law.blade_force(
+            &TipGap::fixed(&gap),
+            theta,
+            250.0,
+            disp,
+            [0.0; 2],
+            Some(1.0),
+        );
         assert!(f.normal > 0.0);
         // Friction = total force minus the inward normal part −F_N e_r.
         let friction = [f.force[0] + f.normal * er[0], f.force[1] + f.normal * er[1]];
@@ -73,7 +80,7 @@ fn friction_work_per_revolution_is_negative() {
             -radius * whirl * (whirl * t).sin(),
             radius * whirl * (whirl * t).cos(),
         ];
-        let f = law.blade_force(&clearance, theta, spin, disp, vel, onset);
+        let f = law.blade_force(&TipGap::fixed(&clearance), theta, spin, disp, vel, onset);
         onset = if f.penetration > 0.0 {
             onset.or(Some(f.rate))
         } else {
@@ -125,14 +132,14 @@ fn force_derivatives_match_finite_differences() {
     let (theta, spin, onset): (f64, f64, Option<f64>) = (0.7, 250.0, Some(5.0));
     let disp = [1.1e-3 * theta.cos() + 1e-5, 1.1e-3 * theta.sin()];
     let vel = [0.3, -0.2];
-    let base = law.blade_force(&gap, theta, spin, disp, vel, onset);
+    let base = law.blade_force(&TipGap::fixed(&gap), theta, spin, disp, vel, onset);
     for j in 0..2 {
         let h = 1e-9;
         let (mut dp, mut vp) = (disp, vel);
         dp[j] += h;
         vp[j] += 1e-6;
-        let fd = law.blade_force(&gap, theta, spin, dp, vel, onset);
-        let fv = law.blade_force(&gap, theta, spin, disp, vp, onset);
+        let fd = law.blade_force(&TipGap::fixed(&gap), theta, spin, dp, vel, onset);
+        let fv = law.blade_force(&TipGap::fixed(&gap), theta, spin, disp, vp, onset);
         for i in 0..2 {
             let num_d = (fd.force[i] - base.force[i]) / h;
             let num_v = (fv.force[i] - base.force[i]) / 1e-6;

@@ -289,6 +289,8 @@ fn draw_rub(
         friction,
         min_impact_velocity: 0.01,
         dents,
+        tip_offsets: Vec::new(),
+        closure: Vec::new(),
     }
 }
 

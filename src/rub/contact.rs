@@ -4,9 +4,10 @@
 //! Kinematics: with d = (x_r − x_c, y_r − y_c) the displacement of rotor
 //! node (disk 1) relative to casing node, and blade angle θ, the radial
 //! relative position is ρ = d·e_r, e_r = (cos θ, sin θ), and the penetration
-//! δ = ρ − c(θ). Its rate, with θ̇ = Ω1, is δ̇ = ḋ·e_r + Ω1 d·e_θ − c'(θ) Ω1,
-//! e_θ = (−sin θ, cos θ): the last term, the dent sweeping past the blade,
-//! dominates at speed.
+//! δ = ρ − c(θ) + s, s the blade's tip offset plus the clearance closure
+//! ([`TipGap`]). Its rate, with θ̇ = Ω1, is
+//! δ̇ = ḋ·e_r + Ω1 d·e_θ − c'(θ) Ω1 + ṡ, e_θ = (−sin θ, cos θ): the
+//! dent sweeping past the blade, −c'(θ) Ω1, dominates at speed.
 //!
 //! Force on the rotor: F = −F_N (e_r + μ e_θ); the casing gets −F. The
 //! normal force pushes the blade inward and friction opposes the blade-tip
@@ -22,6 +23,30 @@
 //! - the normal force is never negative (no adhesion): below zero it is 0.
 
 use super::Clearance;
+
+/// The gap a blade tip sees: the casing profile, less how much closer the
+/// tip is at this instant — its own tip offset plus the clearance closure
+/// (m) — which changes at `closing_rate` (m/s).
+#[derive(Debug, Clone, Copy)]
+pub struct TipGap<'a> {
+    /// The casing profile c(θ).
+    pub clearance: &'a Clearance,
+    /// Tip offset plus closure (m): the gap is c(θ) minus this.
+    pub closing: f64,
+    /// d closing / dt (m/s).
+    pub closing_rate: f64,
+}
+
+impl<'a> TipGap<'a> {
+    /// The profile alone: a nominal blade, no closure.
+    pub fn fixed(clearance: &'a Clearance) -> TipGap<'a> {
+        TipGap {
+            clearance,
+            closing: 0.0,
+            closing_rate: 0.0,
+        }
+    }
+}
 
 /// Material and friction constants of the blade-casing contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,11 +111,12 @@ impl ContactLaw {
     }
 
     /// Force of one blade at angle θ (rad) on the rotor, for relative
-    /// displacement d (m), velocity ḋ (m/s), spin Ω1 (rad/s), clearance
-    /// and onset rate δ̇* (m/s; pass the current rate for a new contact).
+    /// displacement d (m), velocity ḋ (m/s), spin Ω1 (rad/s), the gap it
+    /// sees and onset rate δ̇* (m/s; pass the current rate for a new
+    /// contact).
     pub fn blade_force(
         &self,
-        clearance: &Clearance,
+        gap: &TipGap,
         angle: f64,
         spin: f64,
         disp: [f64; 2],
@@ -98,11 +124,11 @@ impl ContactLaw {
         onset_rate: Option<f64>,
     ) -> BladeForce {
         let (c, s) = (angle.cos(), angle.sin());
-        let (gap, slope) = clearance.at(angle);
+        let (profile, slope) = gap.clearance.at(angle);
         let radial = disp[0] * c + disp[1] * s;
         let tangential = -disp[0] * s + disp[1] * c;
-        let penetration = radial - gap;
-        let rate = vel[0] * c + vel[1] * s + spin * tangential - slope * spin;
+        let penetration = radial - profile + gap.closing;
+        let rate = vel[0] * c + vel[1] * s + spin * tangential - slope * spin + gap.closing_rate;
         let mut out = BladeForce {
             penetration,
             rate,

@@ -1,10 +1,13 @@
 //! The blade-casing rub model (MODEL.md §5): clearance with local casing
-//! dents, and the Hunt–Crossley normal force with Coulomb friction acting
+//! dents, blade tip offsets and clearance closure over time, and the
+//! Hunt–Crossley normal force with Coulomb friction acting
 //! between the blade tips and the casing. Pure functions of the kinematics,
 //! so they can be tested without a simulation.
 
 pub mod clearance;
+pub mod closure;
 pub mod contact;
 
 pub use clearance::{Clearance, Dent, DentProfile};
-pub use contact::{BladeForce, ContactLaw};
+pub use closure::Closure;
+pub use contact::{BladeForce, ContactLaw, TipGap};

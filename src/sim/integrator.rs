@@ -188,41 +188,27 @@ struct LinearContact {
     velocity: [Vec<f64>; 2],
 }
 
-/// Sums of squares of the contact response of every probe over the first
-/// and the last quarter of the recording, for the growth check.
-struct Quarters {
-    quarter: usize,
-    kept: usize,
-    first: Vec<f64>,
-    last: Vec<f64>,
-}
+/// Shortest stationary stretch the growth check reads (s): shorter, a
+/// quarter holds too few periods of the slowest lines to compare RMS.
+const MIN_GROWTH_SPAN_S: f64 = 0.5;
 
-impl Quarters {
-    fn new(kept: usize, probes: usize) -> Quarters {
-        Quarters {
-            quarter: kept / 4,
-            kept,
-            first: vec![0.0; probes],
-            last: vec![0.0; probes],
-        }
-    }
-
-    fn add(&mut self, sample: usize, probe: usize, value: f64) {
-        if sample < self.quarter {
-            self.first[probe] += value * value;
-        } else if sample >= self.kept - self.quarter {
-            self.last[probe] += value * value;
-        }
-    }
-
-    /// The largest RMS ratio, last quarter over first, of the probes whose
-    /// contact response is not zero at first.
-    fn growth(&self) -> Option<f64> {
-        (self.first.iter().zip(&self.last))
-            .filter(|(f, _)| **f > 0.0 && self.quarter > 0)
-            .map(|(f, l)| (l / f).sqrt())
-            .reduce(f64::max)
-    }
+/// The largest RMS ratio, last quarter over first, of the contact
+/// response of any probe over its stationary stretch `from..` (samples):
+/// 1 for a steady response, > 1 for a growing one; `None` when the stretch
+/// is too short or the response is zero at first.
+fn contact_growth(contact: &[Vec<f64>], from: usize, min_len: usize) -> Option<f64> {
+    let mean_square = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+    (contact.iter())
+        .filter_map(|series| {
+            let x = series.get(from..).filter(|x| x.len() >= min_len)?;
+            let quarter = x.len() / 4;
+            let (first, last) = (
+                mean_square(&x[..quarter]),
+                mean_square(&x[x.len() - quarter..]),
+            );
+            (first > 0.0).then(|| (last / first).sqrt())
+        })
+        .reduce(f64::max)
 }
 
 impl<'a> Integrator<'a> {
@@ -356,7 +342,8 @@ impl<'a> Integrator<'a> {
         let dt = self.plan.time_step;
         let nm = self.newmark;
         let first_step = out.first_step;
-        let mut quarters = Quarters::new(self.plan.steps - first_step, self.probe_rows.len());
+        let kept = self.plan.steps - first_step;
+        let mut contact = vec![vec![0.0; kept]; self.probe_rows.len()];
         let mut tracker = ContactTracker::new(rub.blades);
         let (mut q, mut v, mut a) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         let (mut d_n, mut dv_n, mut da_n) = ([0.0; 2], [0.0; 2], [0.0; 2]);
@@ -433,7 +420,7 @@ impl<'a> Integrator<'a> {
                 if !value.is_finite() {
                     return Err(self.blow_up(t, format!("{} = {value}", p.name())));
                 }
-                quarters.add(sample, k, value);
+                contact[k][sample] = value;
                 out.probes[k][sample] += value;
             }
             out.rub_force[0][sample] = force[0];
@@ -449,16 +436,24 @@ impl<'a> Integrator<'a> {
             }
         }
         // A linear, damped response cannot grow; the contact response can
-        // (friction feeds energy into a mode): it must be steady.
+        // (friction feeds energy into a mode): it must be steady where it is
+        // meant to be — after the clearance has stopped changing and the
+        // first contact has happened.
+        let events = tracker.finish(self.scenario.integration.duration);
+        let first_contact = events.first().map_or(f64::INFINITY, |e| e.start_s);
+        let settled = rub.closure.settled_from().unwrap_or(0.0);
+        let steady_from = settled.max(first_contact).max(0.0);
+        let from = ((steady_from / dt).ceil() as usize).min(kept);
+        let min_len = (MIN_GROWTH_SPAN_S / dt) as usize;
         let limit = self.scenario.integration.max_rms_growth;
-        if let Some(ratio) = quarters.growth().filter(|&r| r > limit) {
+        if let Some(ratio) = contact_growth(&contact, from, min_len).filter(|&r| r > limit) {
             return Err(SimError::SelfExcited {
                 scenario: self.scenario.name.clone(),
                 growth: ratio,
                 limit,
             });
         }
-        out.events = tracker.finish(self.scenario.integration.duration);
+        out.events = events;
         Ok(())
     }
 
@@ -487,7 +482,7 @@ impl<'a> Integrator<'a> {
         for blade in 0..rub.blades {
             let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
             let bf = rub.law.blade_force(
-                &rub.clearance,
+                &rub.tip_gap(blade, t),
                 angle,
                 spin,
                 d,

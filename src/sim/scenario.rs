@@ -11,7 +11,7 @@ use super::excitation::{
 };
 use crate::input::{Checker, InputError, load_toml};
 use crate::model::{DOF_PER_NODE, Model};
-use crate::rub::{Clearance, ContactLaw, Dent, DentProfile};
+use crate::rub::{Clearance, Closure, ContactLaw, Dent, DentProfile, TipGap};
 
 /// The file as written.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -89,6 +89,15 @@ pub struct RubSpec {
     pub min_impact_velocity: f64,
     /// Casing dents (multi-point rub: several).
     pub dents: Vec<DentSpec>,
+    /// Tip offset of blade 1, 2, … (m; positive: longer, so closer to the
+    /// casing); blades beyond the list have none.
+    #[serde(default)]
+    pub tip_offsets: Vec<f64>,
+    /// Clearance closure over time: [t (s), closure (m)] points, times
+    /// strictly increasing, linear between them and constant outside
+    /// (thermal growth, manoeuvre loads); none: a constant clearance.
+    #[serde(default)]
+    pub closure: Vec<[f64; 2]>,
 }
 
 /// 0.01 m/s: three decades below the ~40 m/s onset rate of the paper's
@@ -299,8 +308,38 @@ pub struct Rub {
     pub blades: usize,
     /// Clearance function.
     pub clearance: Clearance,
+    /// Tip offset of each blade (m; positive: closer to the casing).
+    pub tip_offsets: Vec<f64>,
+    /// Clearance closure over time.
+    pub closure: Closure,
     /// Contact law.
     pub law: ContactLaw,
+}
+
+impl Rub {
+    /// The gap blade `blade` (0-based) sees at time t (s).
+    pub fn tip_gap(&self, blade: usize, t: f64) -> TipGap<'_> {
+        let (closure, rate) = self.closure.at(t);
+        TipGap {
+            clearance: &self.clearance,
+            closing: self.tip_offsets.get(blade).copied().unwrap_or(0.0) + closure,
+            closing_rate: rate,
+        }
+    }
+
+    /// The longest blade's static interference at time t (s) (m): how deep
+    /// its tip would reach into the deepest dent with the rotor and casing
+    /// at rest; contact needs no vibration once it is positive.
+    pub fn interference(&self, t: f64) -> f64 {
+        let longest = self.tip_offsets.iter().copied().fold(0.0, f64::max);
+        let deepest = self
+            .clearance
+            .dents
+            .iter()
+            .map(|d| d.depth)
+            .fold(0.0, f64::max);
+        deepest + longest + self.closure.at(t).0 - self.clearance.nominal
+    }
 }
 
 /// An unbalance ready for the integrator.
@@ -488,10 +527,32 @@ fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError>
             profile: d.profile,
         });
     }
+    if r.tip_offsets.len() > row.count {
+        return Err(c.fail(
+            "rub.tip_offsets",
+            &format!("{} offsets", r.tip_offsets.len()),
+            &format!(
+                "at most one per blade ({} blades in {})",
+                row.count, row.name
+            ),
+        ));
+    }
+    for (i, o) in r.tip_offsets.iter().enumerate() {
+        c.within(
+            &format!("rub.tip_offsets[{i}]"),
+            *o,
+            -r.clearance,
+            r.clearance,
+            "|offset| ≤ rub.clearance (m)",
+        )?;
+    }
+    let closure = check_closure(c, &r.closure, r.clearance)?;
     Ok(Rub {
         rotor_node: row.node,
         casing_node,
         blades: row.count,
+        tip_offsets: r.tip_offsets.clone(),
+        closure,
         clearance: Clearance {
             nominal: r.clearance,
             dents,
@@ -503,6 +564,32 @@ fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError>
             min_impact_velocity: r.min_impact_velocity,
         },
     })
+}
+
+/// Checks `rub.closure`: times finite and strictly increasing, closures
+/// finite and within ±D.
+fn check_closure(c: &Checker, points: &[[f64; 2]], clearance: f64) -> Result<Closure, InputError> {
+    for (i, [t, v]) in points.iter().enumerate() {
+        c.finite(&format!("rub.closure[{i}][0]"), *t)?;
+        c.within(
+            &format!("rub.closure[{i}][1]"),
+            *v,
+            -clearance,
+            clearance,
+            "|closure| ≤ rub.clearance (m)",
+        )?;
+        if i > 0 && *t <= points[i - 1][0] {
+            return Err(c.fail(
+                &format!("rub.closure[{i}][0]"),
+                &t.to_string(),
+                &format!(
+                    "a time after the previous point's ({} s): the closure cannot end before it starts",
+                    points[i - 1][0]
+                ),
+            ));
+        }
+    }
+    Ok(Closure::new(points.iter().map(|[t, v]| (*t, *v)).collect()))
 }
 
 /// Casing acceleration and rotor displacement at the rub (or the paper's
