@@ -1,21 +1,31 @@
 //! Reading and checking input files (model and scenario TOML). Every error
 //! names the file, the field path and what is allowed, so a user can fix
-//! the file unaided.
+//! the file unaided. Errors are one line and never quote the file's text:
+//! a position (line, column) says where, so a path that reaches a file
+//! that is not a rubsim input (`model = "../../etc/shadow"`) shows none of
+//! it, and a 50 MB one-line file gives a short message.
 
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 
+use crate::bounded_read::{ReadError, read_whole};
+use crate::limits::MAX_TOML_BYTES;
+
+/// Longest parser explanation quoted in an error (characters); longer ones
+/// (a huge unexpected value) are cut.
+const MAX_MESSAGE_CHARS: usize = 300;
+
 /// Why an input file was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum InputError {
-    /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    /// The file could not be read (missing, not a regular file, too large).
+    #[error("{file}: {why}")]
     Io {
         /// The input file.
         file: PathBuf,
-        /// The operating-system error.
-        source: std::io::Error,
+        /// Why.
+        why: ReadError,
     },
     /// The text is not TOML of the expected shape (unknown key, missing
     /// field, wrong type, bad syntax).
@@ -42,29 +52,76 @@ pub enum InputError {
     },
 }
 
-/// Reads a TOML file into `T`.
+/// Reads a TOML file into `T`: a regular file of at most
+/// [`MAX_TOML_BYTES`], UTF-8.
 pub fn load_toml<T: DeserializeOwned>(path: &Path) -> Result<T, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|source| InputError::Io {
+    let io = |why| InputError::Io {
         file: path.to_path_buf(),
-        source,
+        why,
+    };
+    let bytes = read_whole(path, &MAX_TOML_BYTES).map_err(io)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        io(ReadError::Io(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )))
     })?;
     parse_toml(&text, path)
 }
 
 /// Parses TOML text into `T`; `path` only names it in errors, which carry
-/// the dotted field path of the offending value.
+/// the dotted field path of the offending value and its line and column.
 pub fn parse_toml<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T, InputError> {
-    let parse_error = |field: String, message: String| InputError::Parse {
+    let parse_error = |field: String, e: &toml::de::Error| InputError::Parse {
         file: path.to_path_buf(),
         path: field,
-        message,
+        message: located(text, e),
     };
-    let de = toml::Deserializer::parse(text)
-        .map_err(|e| parse_error("(document)".into(), e.to_string()))?;
+    let de = toml::Deserializer::parse(text).map_err(|e| parse_error("(document)".into(), &e))?;
     serde_path_to_error::deserialize(de).map_err(|e| {
         let field = e.path().to_string();
-        parse_error(field, e.into_inner().to_string().trim().to_string())
+        parse_error(field, &e.into_inner())
     })
+}
+
+/// `line L, column C: explanation` on one line, without quoting the input.
+fn located(text: &str, e: &toml::de::Error) -> String {
+    let message = one_line(e.message(), MAX_MESSAGE_CHARS);
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+            let line_start = before
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .map_or(0, |i| i + 1);
+            let column = 1 + String::from_utf8_lossy(&before[line_start..])
+                .chars()
+                .count();
+            format!("line {line}, column {column}: {message}")
+        }
+        None => message,
+    }
+}
+
+/// `text` with every run of whitespace and control characters (newlines,
+/// ANSI escapes) made one space, cut to `max` characters with `…`.
+pub fn one_line(text: &str, max: usize) -> String {
+    let mut out = String::new();
+    for word in text.split(|c: char| c.is_whitespace() || c.is_control()) {
+        if word.is_empty() {
+            continue;
+        }
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.push_str(word);
+        if out.chars().count() > max {
+            let cut: String = out.chars().take(max).collect();
+            return format!("{cut}…");
+        }
+    }
+    out
 }
 
 /// Builds the value errors of one file.

@@ -3,11 +3,13 @@
 //! and Behdinan (MSSP 118, 2019). SI units throughout.
 
 pub mod atomic;
+pub mod bounded_read;
 pub mod cli;
 pub mod dataset;
 pub mod fe;
 pub mod features;
 pub mod input;
+pub mod limits;
 pub mod modal;
 pub mod model;
 pub mod plot;

@@ -10,7 +10,12 @@ fn main() -> std::process::ExitCode {
     match rubsim::cli::Cli::parse().run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // One line, control characters removed: the chain of causes,
+            // never a multi-line or coloured dump of a dependency's error.
+            eprintln!(
+                "error: {}",
+                rubsim::input::one_line(&format!("{e:#}"), 2000)
+            );
             std::process::ExitCode::FAILURE
         }
     }

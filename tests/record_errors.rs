@@ -33,16 +33,20 @@ fn missing_directory_is_a_clear_error() {
 }
 
 #[test]
-fn failed_rename_removes_the_temporary_file_and_keeps_the_target() {
-    // The whole file is written, then renaming it onto a non-empty
-    // directory fails: the last possible moment of failure.
+fn a_directory_in_the_way_is_refused_and_kept() {
+    // Only a new path or a regular file is replaced: a directory with the
+    // target's name is refused before anything is written.
     let dir = scratch_dir("record_rename_fails");
     let target = dir.join("run.mcap");
     fs::create_dir(&target).unwrap();
     fs::write(target.join("keep.txt"), "precious").unwrap();
     let err = record::write(&target, &synthetic(1)).unwrap_err();
     println!("{err}");
-    assert!(err.to_string().contains("rename into place"), "{err}");
+    assert!(
+        err.to_string()
+            .contains("run.mcap: is a directory; allowed: a new path or a regular file"),
+        "{err}"
+    );
     assert_eq!(entries(&dir), ["run.mcap"]);
     assert_eq!(
         fs::read_to_string(target.join("keep.txt")).unwrap(),

@@ -58,6 +58,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     }
     if let Some(out) = &a.out {
         format_of(out)?;
+        crate::atomic::check_target(out)?;
     }
     let model = load_model(a.model.model.as_deref())?;
     let system = SystemMatrices::assemble(&model);

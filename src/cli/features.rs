@@ -104,6 +104,8 @@ fn check_out(out: &Path) -> anyhow::Result<()> {
             dir.display()
         );
     }
+    crate::atomic::check_target(out)?;
+    crate::atomic::check_target(&out.with_extension("columns.json"))?;
     Ok(())
 }
 
@@ -175,10 +177,10 @@ fn write_file(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> anyhow::Result<()> {
-    crate::atomic::write_with(path, |tmp| {
-        let mut w = BufWriter::new(File::create(tmp)?);
+    crate::atomic::write_file(path, |file| {
+        let mut w = BufWriter::new(file);
         body(&mut w).and_then(|()| w.flush())?;
-        Ok(())
+        Ok::<_, anyhow::Error>(w.into_inner()?)
     })
     .with_context(|| format!("{}: cannot write", path.display()))
 }

@@ -47,6 +47,7 @@ pub fn record(a: RecordArgs) -> anyhow::Result<()> {
             dir.display()
         );
     }
+    crate::atomic::check_target(&a.out)?;
     let rec = record_to(&scenario, a.index, &a.out)?;
     emit(&format!(
         "{}: index {} class {} severity {} ({} contact events); wrote {}\n",

@@ -1,7 +1,7 @@
 //! `rubsim simulate`: one scenario → plots and a JSON summary of the
 //! spectral peaks, in an output folder.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
@@ -120,7 +120,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         &out("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    plot(
+    save(
         &out("spectrum.png"),
         &SpectrumFigure {
             title: format!("{}: acceleration spectra", response.scenario),
@@ -130,9 +130,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             zoom: (zoom_lo, zoom_hi),
         },
     )?;
-    plot(&out("waveform.png"), &waveform(&response, 0.2))?;
+    save(&out("waveform.png"), &waveform(&response, 0.2))?;
     if let Some(orbit) = orbit(&response) {
-        plot(&out("orbit.png"), &orbit)?;
+        save(&out("orbit.png"), &orbit)?;
     }
     emit(&format!(
         "{}: {} contact events, peak contact force {:.1} N; wrote {}\n",
@@ -141,10 +141,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         summary.peak_contact_force_n,
         a.out.display()
     ))
-}
-
-fn plot(path: &Path, figure: &impl crate::plot::Figure) -> anyhow::Result<()> {
-    atomic::write_with(path, |tmp| save(tmp, figure))
 }
 
 /// The acceleration channels over the first `seconds` of the recording.

@@ -205,9 +205,9 @@ impl DatasetInfo {
         if !path.exists() {
             return Ok(None);
         }
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("{}: cannot read", path.display()))?;
-        let info = serde_json::from_str(&text).with_context(|| {
+        let bytes = crate::bounded_read::read_whole(&path, &crate::limits::MAX_READ_BYTES)
+            .with_context(|| format!("{}", path.display()))?;
+        let info = serde_json::from_slice(&bytes).with_context(|| {
             format!(
                 "{}: not a rubsim dataset description ({FORMAT})",
                 path.display()
@@ -220,6 +220,9 @@ impl DatasetInfo {
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         let mut text = serde_json::to_string_pretty(self)?;
         text.push('\n');
-        crate::atomic::write_bytes(&dir.join(DATASET_JSON), text.as_bytes())
+        Ok(crate::atomic::write_bytes(
+            &dir.join(DATASET_JSON),
+            text.as_bytes(),
+        )?)
     }
 }

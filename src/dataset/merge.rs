@@ -98,7 +98,8 @@ fn complete_info(dir: &Path) -> anyhow::Result<DatasetInfo> {
 /// Fails unless `dir/row.path` has the manifest's size and sha256.
 fn check_file(dir: &Path, row: &Row) -> anyhow::Result<()> {
     let path = dir.join(&row.path);
-    let bytes = std::fs::read(&path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let bytes = crate::bounded_read::read_whole(&path, &crate::limits::MAX_READ_BYTES)
+        .with_context(|| format!("{}", path.display()))?;
     if bytes.len() as u64 != row.bytes || sha256_hex(&bytes) != row.sha256 {
         bail!(
             "{}: size or sha256 differs from its manifest row (corrupted or replaced)",
@@ -114,9 +115,12 @@ fn copy_file(dir: &Path, out: &Path, row: &Row) -> anyhow::Result<()> {
     if check_file(out, row).is_ok() {
         return Ok(());
     }
-    crate::atomic::write_with(&target, |tmp| {
-        std::fs::copy(dir.join(&row.path), tmp)
-            .map(|_| ())
-            .with_context(|| format!("{}: cannot copy", target.display()))
+    let source = dir.join(&row.path);
+    crate::atomic::write_file(&target, |mut file| {
+        let (mut from, _) = crate::bounded_read::open_regular(&source)
+            .with_context(|| format!("{}", source.display()))?;
+        std::io::copy(&mut from, &mut file)
+            .with_context(|| format!("{}: cannot copy", target.display()))?;
+        Ok::<_, anyhow::Error>(file)
     })
 }

@@ -48,10 +48,23 @@ pub fn format_of(path: &Path) -> anyhow::Result<Format> {
     }
 }
 
-/// Writes a figure to `path`: `.png` or `.svg`.
+/// Writes a figure to `path`, `.png` or `.svg`, atomically (only a new
+/// path or a regular file is replaced; see [`crate::atomic`]).
 pub fn save(path: &Path, figure: &impl Figure) -> anyhow::Result<()> {
+    let format = format_of(path)?;
+    crate::atomic::write_with(path, |temp| draw_to(temp, format, figure)).map_err(|e| {
+        if e.is::<crate::atomic::WriteError>() {
+            e
+        } else {
+            anyhow::anyhow!("{}: cannot write the plot: {e}", path.display())
+        }
+    })
+}
+
+/// Draws a figure into the file `path` in `format`.
+fn draw_to(path: &Path, format: Format, figure: &impl Figure) -> anyhow::Result<()> {
     register_font();
-    let written = match format_of(path)? {
+    let written = match format {
         Format::Png => {
             let root = BitMapBackend::new(path, figure.size()).into_drawing_area();
             figure.draw(&root)?;
@@ -63,7 +76,7 @@ pub fn save(path: &Path, figure: &impl Figure) -> anyhow::Result<()> {
             root.present().map_err(|e| e.to_string())
         }
     };
-    written.map_err(|e| anyhow::anyhow!("{}: cannot write the plot: {e}", path.display()))
+    written.map_err(anyhow::Error::msg)
 }
 
 /// Turns a plotters drawing error into an anyhow error.

@@ -28,7 +28,6 @@
 //! `/speed/<spool>.rpm`; the full-rate blocks suit the Plot panel's
 //! array-index mode and data loaders. Python: `tools/rubsim_mcap.py`.
 
-mod atomic;
 mod error;
 mod interleave;
 pub mod layout;

@@ -3,7 +3,6 @@
 //! the count its metadata declares.
 
 use std::collections::HashMap;
-use std::fs;
 use std::path::Path;
 
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
@@ -15,6 +14,13 @@ use super::messages as msg;
 use super::parse::{ChannelInfo, FileRecords, format_error, sensor_metadata};
 use super::recording::{RubEvent, RubState, Signal, SpeedSeries, TachTrain};
 use super::{RecordError, Recording};
+use crate::bounded_read::read_whole;
+use crate::limits::MAX_READ_BYTES;
+
+/// Values reserved per series before reading (16 Mi): a count in the
+/// file's metadata is checked against the file but still not trusted with
+/// an allocation of its size; a series longer than this grows as read.
+const MAX_RESERVED: usize = 1 << 24;
 
 /// Where the messages of one channel go.
 #[derive(Clone, Copy)]
@@ -49,10 +55,9 @@ pub fn read(path: &Path) -> Result<Recording, RecordError> {
 /// Reads the recording at `path` with the sampled signals `signals`; chunk
 /// CRCs, block continuity and counts are checked on everything decoded.
 pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordError> {
-    let bytes = fs::read(path).map_err(|source| RecordError::Io {
+    let bytes = read_whole(path, &MAX_READ_BYTES).map_err(|source| RecordError::Read {
         path: path.to_owned(),
-        action: "read",
-        source,
+        why: source,
     })?;
     let summary = Summary::read(&bytes)
         .map_err(mcap_error(path, "read summary"))?
@@ -60,9 +65,22 @@ pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordEr
     let mut rec = empty_recording(path, &bytes, &summary)?;
     let mut channels: Vec<_> = summary.channels.values().collect();
     channels.sort_by_key(|c| c.id);
+    let message_bytes =
+        (summary.chunk_indexes.iter()).fold(0u64, |sum, c| sum.saturating_add(c.uncompressed_size));
     let mut sinks = HashMap::new();
     for channel in channels {
         let info = ChannelInfo::new(path, channel)?;
+        // Every value takes at least one byte of message data.
+        if info.count as u64 > message_bytes {
+            return Err(format_error(
+                path,
+                format!(
+                    "{}: count = {} in its metadata, more than the {message_bytes} bytes of \
+                     messages the file holds",
+                    info.topic, info.count
+                ),
+            ));
+        }
         let sink = add_channel(path, &mut rec, &info, channel, signals)?;
         sinks.insert(channel.id, (sink, info.count));
     }
@@ -70,7 +88,10 @@ pub fn read_signals(path: &Path, signals: Signals) -> Result<Recording, RecordEr
     if rec.rub_state.sample_rate_hz == 0.0 {
         return Err(format_error(path, "no rub_state channel".into()));
     }
-    for_each_message(&bytes, |id, data| {
+    let record_limit = MAX_READ_BYTES
+        .value()
+        .map_err(|e| format_error(path, e.to_string()))?;
+    for_each_message(&bytes, record_limit, |id, data| {
         let (sink, _) = sinks
             .get(&id)
             .ok_or_else(|| format_error(path, format!("channel {id}: not in summary")))?;
@@ -143,7 +164,7 @@ fn add_channel(
             name: info.name.to_owned(),
             unit: info.unit.to_owned(),
             sample_rate_hz: info.rate(path)?,
-            samples: Vec::with_capacity(info.count),
+            samples: Vec::with_capacity(info.count.min(MAX_RESERVED)),
             metadata: sensor_metadata(channel),
         })
     };
@@ -160,7 +181,7 @@ fn add_channel(
         role::TACH => {
             rec.tach.push(TachTrain {
                 spool: info.name.to_owned(),
-                pulse_times_s: Vec::with_capacity(info.count),
+                pulse_times_s: Vec::with_capacity(info.count.min(MAX_RESERVED)),
             });
             Sink::Tach(rec.tach.len() - 1)
         }
@@ -168,7 +189,7 @@ fn add_channel(
             rec.speeds.push(SpeedSeries {
                 spool: info.name.to_owned(),
                 sample_rate_hz: info.rate(path)?,
-                rpm: Vec::with_capacity(info.count),
+                rpm: Vec::with_capacity(info.count.min(MAX_RESERVED)),
             });
             Sink::Speed(rec.speeds.len() - 1)
         }
@@ -269,7 +290,7 @@ fn mcap_error<'a>(path: &'a Path, action: &'static str) -> impl Fn(McapError) ->
     move |source| RecordError::Mcap {
         path: path.to_owned(),
         action,
-        source,
+        error: source,
     }
 }
 
@@ -296,12 +317,20 @@ impl From<RecordError> for Visit {
 /// checked before any of its messages is passed on (mcap's "prevalidate"
 /// option: one bulk decompression per chunk instead of a streamed one per
 /// record, which cost most of the read time with 20 000 small preview
-/// messages per file).
+/// messages per file). The data-section CRC (which covers the magic and
+/// the header record) and the summary CRC (the summary and the footer) are
+/// checked too, so a flipped byte anywhere in the file is an error; no
+/// record, compressed or decompressed, may exceed `record_limit` bytes.
 fn for_each_message(
     bytes: &[u8],
+    record_limit: u64,
     mut f: impl FnMut(u16, &[u8]) -> Result<(), RecordError>,
 ) -> Result<(), Visit> {
-    let options = LinearReaderOptions::default().with_prevalidate_chunk_crcs(true);
+    let options = LinearReaderOptions::default()
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_record_length_limit(usize::try_from(record_limit).unwrap_or(usize::MAX));
     let mut reader = LinearReader::new_with_options(options);
     let mut rest = bytes;
     while let Some(event) = reader.next_event() {

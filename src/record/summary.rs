@@ -13,6 +13,14 @@ use mcap::{McapError, McapResult};
 
 use super::RecordError;
 use super::parse::{ChannelInfo, FileRecords, format_error};
+use crate::bounded_read::{ReadError, open_regular};
+use crate::limits::MAX_READ_BYTES;
+
+/// Bytes after the summary CRC: the CRC itself (4) and the end magic (8).
+const AFTER_CRC: u64 = 4 + 8;
+/// The footer record: opcode, length, summary start, summary offset
+/// start, CRC.
+const FOOTER: u64 = 1 + 8 + 8 + 8 + 4;
 
 /// What [`summary`] tells about a file.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,25 +64,21 @@ pub fn summary(path: &Path) -> Result<RecordingSummary, RecordError> {
     let mcap_error = |source| RecordError::Mcap {
         path: path.to_owned(),
         action: "read summary",
-        source,
+        error: source,
     };
-    let mut file = File::open(path).map_err(|source| RecordError::Io {
+    let refused = |source| RecordError::Read {
         path: path.to_owned(),
-        action: "open",
-        source,
-    })?;
-    let file_bytes = (file.metadata())
-        .map_err(|source| RecordError::Io {
-            path: path.to_owned(),
-            action: "stat",
-            source,
-        })?
-        .len();
+        why: source,
+    };
+    let (mut file, meta) = open_regular(path).map_err(refused)?;
+    let file_bytes = meta.len();
+    (MAX_READ_BYTES.check("the file", file_bytes)).map_err(|e| refused(ReadError::TooLarge(e)))?;
+    check_summary_crc(&mut file, file_bytes).map_err(mcap_error)?;
     let summary = read_summary(&mut file, file_bytes)
         .map_err(mcap_error)?
         .ok_or_else(|| format_error(path, "no summary section".into()))?;
     let metadata = (summary.metadata_indexes.iter())
-        .map(|index| read_metadata(&mut file, index.offset, index.length))
+        .map(|index| read_metadata(&mut file, file_bytes, index.offset, index.length))
         .collect::<McapResult<_>>()
         .map_err(mcap_error)?;
     let records = FileRecords::new(path, metadata)?;
@@ -122,9 +126,48 @@ fn read_summary(file: &mut File, size: u64) -> McapResult<Option<mcap::Summary>>
     Ok(reader.finish())
 }
 
-/// The metadata record of `length` bytes at `offset` (opcode, u64 length, body).
-fn read_metadata(file: &mut File, offset: u64, length: u64) -> McapResult<Metadata> {
+/// Checks the footer's summary CRC: the CRC-32 of every byte from the
+/// start of the summary section (or of the footer, if there is none) up to
+/// the CRC field. A CRC of 0 means "not computed" (MCAP).
+fn check_summary_crc(file: &mut File, size: u64) -> McapResult<()> {
+    let footer_start = size
+        .checked_sub(FOOTER + 8)
+        .ok_or(McapError::UnexpectedEof)?;
+    let mut footer = [0u8; FOOTER as usize];
+    file.seek(SeekFrom::Start(footer_start))?;
+    file.read_exact(&mut footer)?;
+    let field = |at: usize| u64::from_le_bytes(footer[at..at + 8].try_into().expect("8 bytes"));
+    let summary_start = field(9);
+    let saved = u32::from_le_bytes(footer[25..29].try_into().expect("4 bytes"));
+    let start = if summary_start == 0 {
+        footer_start
+    } else {
+        summary_start
+    };
+    if saved == 0 {
+        return Ok(());
+    }
+    if start > footer_start {
+        return Err(McapError::BadFooter);
+    }
+    let mut covered = vec![0; (size - AFTER_CRC - start) as usize];
+    file.seek(SeekFrom::Start(start))?;
+    file.read_exact(&mut covered)?;
+    let calculated = crc32fast::hash(&covered);
+    if calculated == saved {
+        Ok(())
+    } else {
+        Err(McapError::BadSummaryCrc { saved, calculated })
+    }
+}
+
+/// The metadata record of `length` bytes at `offset` (opcode, u64 length,
+/// body), which must lie inside the file of `size` bytes.
+fn read_metadata(file: &mut File, size: u64, offset: u64, length: u64) -> McapResult<Metadata> {
     const HEADER: usize = 1 + 8;
+    if offset.checked_add(length).is_none_or(|end| end > size) {
+        return Err(McapError::BadIndex);
+    }
     let mut record = vec![0; usize::try_from(length).map_err(|_| McapError::BadIndex)?];
     file.seek(SeekFrom::Start(offset))?;
     file.read_exact(&mut record)?;

@@ -12,13 +12,13 @@ use std::path::Path;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, McapError, McapResult, Writer};
 
-use super::atomic::write_atomically;
 use super::interleave::merge;
 use super::layout::{self, FORMAT_RECORD, LABEL_RECORD, PARAMETERS_RECORD};
 use super::schema::{MESSAGE_ENCODING, SCHEMA_ENCODING, descriptor_set};
 use super::streams::streams;
 use super::validate::validate;
 use super::{RecordError, Recording};
+use crate::atomic::write_file as write_atomically;
 
 /// Layout choices; the defaults are the documented layout.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,7 +54,7 @@ pub fn write_with(path: &Path, rec: &Recording, opts: &WriteOptions) -> Result<(
         encode(file, rec, opts).map_err(|source| RecordError::Mcap {
             path: path.to_owned(),
             action: "write",
-            source,
+            error: source,
         })
     })
 }
