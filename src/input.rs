@@ -104,6 +104,17 @@ fn located(text: &str, e: &toml::de::Error) -> String {
     }
 }
 
+/// A number as a user would write it: plain between 1e-4 and 1e15,
+/// otherwise in exponent form (Rust's `Display` writes 1e-200 as 200
+/// zeros).
+pub fn number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&v.abs()) {
+        v.to_string()
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// `text` with every run of whitespace and control characters (newlines,
 /// ANSI escapes) made one space, cut to `max` characters with `…`.
 pub fn one_line(text: &str, max: usize) -> String {
@@ -142,7 +153,7 @@ impl Checker {
         InputError::Invalid {
             file: self.file.clone(),
             path: path.to_string(),
-            value: value.to_string(),
+            value: one_line(value, MAX_MESSAGE_CHARS),
             allowed: allowed.to_string(),
         }
     }
@@ -152,7 +163,7 @@ impl Checker {
         if v.is_finite() {
             Ok(())
         } else {
-            Err(self.fail(path, &v.to_string(), "a finite number"))
+            Err(self.fail(path, &number(v), "a finite number"))
         }
     }
 
@@ -163,7 +174,7 @@ impl Checker {
         } else {
             Err(self.fail(
                 path,
-                &v.to_string(),
+                &number(v),
                 &format!("a finite number > 0 ({unit})"),
             ))
         }
@@ -176,7 +187,7 @@ impl Checker {
         } else {
             Err(self.fail(
                 path,
-                &v.to_string(),
+                &number(v),
                 &format!("a finite number ≥ 0 ({unit})"),
             ))
         }
@@ -194,7 +205,7 @@ impl Checker {
         if v.is_finite() && (low..=high).contains(&v) {
             Ok(())
         } else {
-            Err(self.fail(path, &v.to_string(), allowed))
+            Err(self.fail(path, &number(v), allowed))
         }
     }
 

@@ -41,6 +41,15 @@ pub const MAX_STEPS: Limit = Limit {
     unit: "integration steps",
 };
 
+/// Samples one run holds at the internal rate: integration steps × (probes
+/// + 2 rub-force components), 8 bytes each (2e8: 1.6 GB). A dataset run
+/// has two probes per radial sensor, one per x or y sensor.
+pub const MAX_RUN_SAMPLES: Limit = Limit {
+    env: "RUBSIM_MAX_RUN_SAMPLES",
+    default: 200_000_000,
+    unit: "samples",
+};
+
 /// Blades of one rubbing row: the contact force is evaluated for every
 /// blade at every step (real rows have tens to about a hundred blades).
 pub const MAX_BLADES: Limit = Limit {

@@ -7,7 +7,20 @@ use clap::Parser;
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> std::process::ExitCode {
-    match rubsim::cli::Cli::parse().run() {
+    let cli = match rubsim::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => e.exit(), // --help, --version
+        Err(e) => {
+            // clap's message on one line, without its "try --help" tip.
+            let text = e.render().to_string();
+            let text: Vec<&str> = (text.lines())
+                .filter(|l| !l.starts_with("For more information"))
+                .collect();
+            eprintln!("{}", rubsim::input::one_line(&text.join(" "), 2000));
+            return std::process::ExitCode::from(2);
+        }
+    };
+    match cli.run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             // One line, control characters removed: the chain of causes,

@@ -28,7 +28,7 @@ fn drbc() -> Model {
 /// First four distinct undamped frequencies at rest (each is a plane pair).
 fn first_four_hz(model: &Model) -> [f64; 4] {
     let s = SystemMatrices::assemble(model);
-    let hz = UndampedModes::new(&s.mass, &s.stiffness).frequencies_hz();
+    let hz = UndampedModes::new(&s.mass, &s.stiffness).unwrap().frequencies_hz();
     std::array::from_fn(|k| {
         assert!(rel(hz[2 * k], hz[2 * k + 1]).abs() < 1e-9, "pair {k}");
         hz[2 * k]
@@ -85,8 +85,8 @@ fn natural_frequencies_at_rest_match_table_2() {
 
 #[test]
 fn critical_speeds_match_fig_8() {
-    let reduced = ReducedSystem::new(&SystemMatrices::assemble(&drbc()), DEFAULT_BASIS);
-    let c = Campbell::compute(&reduced, &speeds(100), RATIO, 8);
+    let reduced = ReducedSystem::new(&SystemMatrices::assemble(&drbc()), DEFAULT_BASIS).unwrap();
+    let c = Campbell::compute(&reduced, &speeds(100), RATIO, 8).unwrap();
     let crit = c.inner_forward_critical_rpm();
     assert!(crit.len() >= 3, "critical speeds: {crit:?}");
     for k in 0..3 {
@@ -103,8 +103,8 @@ fn critical_speeds_match_fig_8() {
 
 #[test]
 fn forward_branches_rise_and_backward_branches_fall() {
-    let reduced = ReducedSystem::new(&SystemMatrices::assemble(&drbc()), DEFAULT_BASIS);
-    let c = Campbell::compute(&reduced, &speeds(60), RATIO, DEFAULT_BRANCHES);
+    let reduced = ReducedSystem::new(&SystemMatrices::assemble(&drbc()), DEFAULT_BASIS).unwrap();
+    let c = Campbell::compute(&reduced, &speeds(60), RATIO, DEFAULT_BRANCHES).unwrap();
     let forward = c
         .branches
         .iter()
@@ -152,13 +152,13 @@ fn forward_branches_rise_and_backward_branches_fall() {
 fn reduced_basis_matches_full_solve_on_every_plotted_branch() {
     let system = SystemMatrices::assemble(&drbc());
     let (reduced, full) = (
-        ReducedSystem::new(&system, DEFAULT_BASIS),
-        ReducedSystem::new(&system, Basis::Full),
+        ReducedSystem::new(&system, DEFAULT_BASIS).unwrap(),
+        ReducedSystem::new(&system, Basis::Full).unwrap(),
     );
     let s = speeds(100);
     let (cr, cf) = (
-        Campbell::compute(&reduced, &s, RATIO, DEFAULT_BRANCHES),
-        Campbell::compute(&full, &s, RATIO, DEFAULT_BRANCHES),
+        Campbell::compute(&reduced, &s, RATIO, DEFAULT_BRANCHES).unwrap(),
+        Campbell::compute(&full, &s, RATIO, DEFAULT_BRANCHES).unwrap(),
     );
     let mut worst: f64 = 0.0;
     for (br, bf) in cr.branches.iter().zip(&cf.branches) {
@@ -203,7 +203,7 @@ fn full_solve_matches_independent_qz_solve() {
         })
         .collect();
     qz.sort_by(f64::total_cmp);
-    let full = ReducedSystem::new(&system, Basis::Full).modes_at(omega, RATIO, 8);
+    let full = ReducedSystem::new(&system, Basis::Full).unwrap().modes_at(omega, RATIO, 8).unwrap();
     for (k, m) in full.iter().enumerate() {
         println!(
             "mode {}: modal {:.6} Hz, QZ {:.6} Hz",

@@ -116,10 +116,10 @@ fn closed_form_hz(spin: f64, forward: bool) -> [f64; 2] {
 #[test]
 fn overhung_disk_whirl_matches_closed_form() {
     let system = SystemMatrices::assemble(&model(&overhung()));
-    let reduced = ReducedSystem::new(&system, Basis::Full);
+    let reduced = ReducedSystem::new(&system, Basis::Full).unwrap();
     for rpm in [0.0, 3000.0, 6000.0, 12000.0] {
         let spin = rad_per_s_from_rpm(rpm);
-        let modes = reduced.modes_at(spin, 1.0, 4);
+        let modes = reduced.modes_at(spin, 1.0, 4).unwrap();
         let (fe_fwd, fe_bwd): (Vec<f64>, Vec<f64>) = if rpm == 0.0 {
             // At rest each whirl pair is one degenerate planar pair.
             (
@@ -157,10 +157,11 @@ fn overhung_disk_whirl_matches_closed_form() {
 #[test]
 fn forward_whirl_rises_and_backward_falls_with_speed() {
     let system = SystemMatrices::assemble(&model(&overhung()));
-    let reduced = ReducedSystem::new(&system, Basis::Full);
+    let reduced = ReducedSystem::new(&system, Basis::Full).unwrap();
     let at = |rpm: f64, w: Whirl| -> Vec<f64> {
         reduced
             .modes_at(rad_per_s_from_rpm(rpm), 1.0, 4)
+            .unwrap()
             .iter()
             .filter(|m| m.whirl == w)
             .map(|m| m.frequency_hz)

@@ -326,7 +326,7 @@ fn halving_the_step_and_the_full_basis_leave_the_rub_response() {
     short.integration.settle = 0.5;
     short.integration.duration = 1.0;
     let system = SystemMatrices::assemble(&short.model);
-    let full = simulate_in(&short, &ReducedSystem::new(&system, Basis::Full)).unwrap();
+    let full = simulate_in(&short, &ReducedSystem::new(&system, Basis::Full).unwrap()).unwrap();
     let ((af, rf), (ar, rr)) = (measure(&full), measure(&run(&short)));
     println!(
         "full order ({} modes): 240 Hz {af:.5}, RMS {rf:.4}; default ({} modes): {ar:.5} ({:+.3} %), {rr:.4} ({:+.3} %)",
@@ -397,7 +397,7 @@ fn the_integrator_without_contact_stays_on_the_closed_form_orbit() {
     let rub = open.rub.as_mut().unwrap();
     rub.clearance.nominal = 1.0;
     rub.clearance.dents.clear();
-    let reduced = rubsim::sim::default_basis(&open);
+    let reduced = rubsim::sim::default_basis(&open).unwrap();
     let integrated = rubsim::sim::run_reduced(&open, &reduced, 0.0, false).unwrap();
     assert!(integrated.events.is_empty());
     let mut healthy = load("paper_fig09_healthy_k1.6");

@@ -64,9 +64,12 @@ fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
 fn modal(repeats: usize) -> anyhow::Result<()> {
     let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
     let system = SystemMatrices::assemble(&model);
-    let reduced = ReducedSystem::new(&system, DEFAULT_BASIS);
-    let full = ReducedSystem::new(&system, Basis::Full);
+    let reduced = ReducedSystem::new(&system, DEFAULT_BASIS)?;
+    let full = ReducedSystem::new(&system, Basis::Full)?;
     let speed = rad_per_s_from_rpm(6000.0);
+    // Each timed operation runs once here, so the timed runs cannot fail.
+    reduced.modes_at(speed, 1.6, DEFAULT_BRANCHES)?;
+    full.modes_at(speed, 1.6, DEFAULT_BRANCHES)?;
     let speeds: Vec<f64> = (0..100).map(|k| 15000.0 * k as f64 / 99.0).collect();
     let few = repeats.div_ceil(4).max(3);
     let rows = [
@@ -81,21 +84,21 @@ fn modal(repeats: usize) -> anyhow::Result<()> {
             "reduced basis: undamped modes + projection (once per model)",
             few,
             median_seconds(few, || {
-                ReducedSystem::new(&system, DEFAULT_BASIS);
+                let _ = ReducedSystem::new(&system, DEFAULT_BASIS);
             }),
         ),
         (
             "one modal solve at speed, reduced basis",
             repeats,
             median_seconds(repeats, || {
-                reduced.modes_at(speed, 1.6, DEFAULT_BRANCHES);
+                let _ = reduced.modes_at(speed, 1.6, DEFAULT_BRANCHES);
             }),
         ),
         (
             "one modal solve at speed, full basis (496 states)",
             few,
             median_seconds(few, || {
-                full.modes_at(speed, 1.6, DEFAULT_BRANCHES);
+                let _ = full.modes_at(speed, 1.6, DEFAULT_BRANCHES);
             }),
         ),
         (
@@ -103,8 +106,8 @@ fn modal(repeats: usize) -> anyhow::Result<()> {
             few,
             median_seconds(few, || {
                 let s = SystemMatrices::assemble(&model);
-                let r = ReducedSystem::new(&s, DEFAULT_BASIS);
-                Campbell::compute(&r, &speeds, 1.6, DEFAULT_BRANCHES);
+                let r = ReducedSystem::new(&s, DEFAULT_BASIS).expect("solved above");
+                let _ = Campbell::compute(&r, &speeds, 1.6, DEFAULT_BRANCHES);
             }),
         ),
     ];
@@ -148,10 +151,10 @@ fn transient(repeats: usize) -> anyhow::Result<()> {
     for (label, reduced, runs) in [
         (
             "default (modes ≤ 1.2 × output Nyquist + attachment modes)",
-            default_basis(&scenario),
+            default_basis(&scenario)?,
             repeats.min(7),
         ),
-        ("full order", ReducedSystem::new(&system, Basis::Full), 1),
+        ("full order", ReducedSystem::new(&system, Basis::Full)?, 1),
     ] {
         let plan = StepPlan::for_scenario(&scenario, 0.0);
         let integrator = Integrator::new(&scenario, &reduced, plan);

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use std::fmt::Write as _;
 
-use super::{ModelArg, check_speed_args, emit, load_model};
+use super::{ModelArg, emit, load_model, modal, values};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Campbell, DEFAULT_BASIS, DEFAULT_BRANCHES, ReducedSystem};
 use crate::plot::{CampbellFigure, format_of, save};
@@ -14,19 +14,19 @@ pub struct Args {
     #[command(flatten)]
     model: ModelArg,
     /// Lowest inner-spool speed (rpm).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = values::rpm)]
     from: f64,
     /// Highest inner-spool speed (rpm).
-    #[arg(long, default_value_t = 15000.0)]
+    #[arg(long, default_value_t = 15000.0, value_parser = values::rpm)]
     to: f64,
     /// Number of speeds, both ends included.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = values::campbell_speeds)]
     steps: usize,
     /// Speed ratio κ = Ω2/Ω1.
-    #[arg(long, default_value_t = 1.6)]
+    #[arg(long, default_value_t = 1.6, value_parser = values::ratio)]
     ratio: f64,
     /// Number of branches (lowest modes at the first speed) to follow.
-    #[arg(long, default_value_t = DEFAULT_BRANCHES)]
+    #[arg(long, default_value_t = DEFAULT_BRANCHES, value_parser = values::listed)]
     branches: usize,
     /// Solve in the full basis instead of the reduced one.
     #[arg(long)]
@@ -41,8 +41,6 @@ pub struct Args {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let mut text = String::new();
-    check_speed_args(a.from, a.ratio)?;
-    check_speed_args(a.to, a.ratio)?;
     if a.to <= a.from {
         anyhow::bail!(
             "--to = {}: allowed: a speed above --from = {} (rpm)",
@@ -50,23 +48,21 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             a.from
         );
     }
-    if a.steps < 2 {
-        anyhow::bail!("--steps = {}: allowed: an integer ≥ 2", a.steps);
-    }
-    if a.branches == 0 {
-        anyhow::bail!("--branches = 0: allowed: an integer ≥ 1");
-    }
     if let Some(out) = &a.out {
         format_of(out)?;
         crate::atomic::check_target(out)?;
     }
     let model = load_model(a.model.model.as_deref())?;
     let system = SystemMatrices::assemble(&model);
-    let reduced = ReducedSystem::new(&system, if a.full { Basis::Full } else { DEFAULT_BASIS });
+    let basis = if a.full { Basis::Full } else { DEFAULT_BASIS };
+    let reduced = modal(&model, ReducedSystem::new(&system, basis))?;
     let speeds: Vec<f64> = (0..a.steps)
         .map(|k| a.from + (a.to - a.from) * k as f64 / (a.steps - 1) as f64)
         .collect();
-    let campbell = Campbell::compute(&reduced, &speeds, a.ratio, a.branches);
+    let campbell = modal(
+        &model,
+        Campbell::compute(&reduced, &speeds, a.ratio, a.branches),
+    )?;
     if let Some(out) = &a.out {
         let figure = CampbellFigure {
             campbell: &campbell,

@@ -22,22 +22,27 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// One row per window of this length (s) instead of per record.
-    #[arg(long, value_name = "LEN_S")]
+    #[arg(long, value_name = "LEN_S", value_parser = super::values::seconds)]
     per_window: Option<f64>,
     /// Window hop (s); default: the window length (no overlap).
-    #[arg(long, value_name = "HOP_S", requires = "per_window")]
+    #[arg(long, value_name = "HOP_S", requires = "per_window",
+          value_parser = super::values::seconds)]
     hop: Option<f64>,
     /// Envelope band-pass (Hz) instead of the fast kurtogram's choice (the
     /// kurtogram columns are then left out).
-    #[arg(long, num_args = 2, value_names = ["LOW_HZ", "HIGH_HZ"])]
+    #[arg(long, num_args = 2, value_names = ["LOW_HZ", "HIGH_HZ"],
+          value_parser = super::values::frequency_hz)]
     envelope_band: Option<Vec<f64>>,
     /// Worker threads; default: one per core.
-    #[arg(long)]
+    #[arg(long, value_parser = super::values::jobs)]
     jobs: Option<usize>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let windowing = windowing(a.per_window, a.hop)?;
+    let windowing = a.per_window.map(|length_s| Windowing {
+        length_s,
+        hop_s: a.hop.unwrap_or(length_s),
+    });
     let settings = Settings {
         envelope_band: a.envelope_band.as_deref().map(envelope_band).transpose()?,
         ..Settings::for_recordings()
@@ -46,7 +51,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let files = inputs(&a.input)?;
     let table = match a.jobs {
         None => table(&files, windowing, &settings)?,
-        Some(0) => bail!("--jobs = 0: allowed: an integer ≥ 1"),
         Some(j) => rayon::ThreadPoolBuilder::new()
             .num_threads(j)
             .build()?
@@ -62,26 +66,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     ))
 }
 
-fn windowing(length: Option<f64>, hop: Option<f64>) -> anyhow::Result<Option<Windowing>> {
-    let Some(length_s) = length else {
-        return Ok(None);
-    };
-    let hop_s = hop.unwrap_or(length_s);
-    for (flag, v) in [("--per-window", length_s), ("--hop", hop_s)] {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("{flag} = {v}: allowed: a finite time > 0 (s)");
-        }
-    }
-    Ok(Some(Windowing { length_s, hop_s }))
-}
-
 /// The band of `--envelope-band LOW HIGH`; the Nyquist limit is checked
 /// per channel by the extractor.
 fn envelope_band(edges: &[f64]) -> anyhow::Result<FrequencyBand> {
     let &[low_hz, high_hz] = edges else {
         bail!("--envelope-band takes two frequencies (Hz)");
     };
-    if !(low_hz.is_finite() && high_hz.is_finite() && low_hz >= 0.0 && high_hz > low_hz) {
+    if high_hz <= low_hz {
         bail!("--envelope-band {low_hz} {high_hz}: allowed: 0 ≤ LOW < HIGH, finite (Hz)");
     }
     Ok(FrequencyBand { low_hz, high_hz })

@@ -24,10 +24,10 @@ pub struct GenerateArgs {
     #[arg(long)]
     out: PathBuf,
     /// Recordings in the whole dataset (indices 0..N).
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = super::values::recordings)]
     count: u64,
     /// Worker threads (one recording each at a time).
-    #[arg(long, default_value_t = default_jobs())]
+    #[arg(long, default_value_t = default_jobs(), value_parser = super::values::jobs)]
     jobs: usize,
     /// Only shard I of N (0-based): the indices with index % N == I.
     #[arg(long)]

@@ -7,6 +7,7 @@ mod generate;
 mod modes;
 mod record;
 mod simulate;
+mod values;
 
 use std::path::{Path, PathBuf};
 
@@ -75,6 +76,17 @@ fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
     })
 }
 
+/// A modal result, or an error naming the model and its file.
+fn modal<T>(model: &Model, result: Result<T, crate::modal::ModalError>) -> anyhow::Result<T> {
+    result.map_err(|e| {
+        anyhow::anyhow!(
+            "{}: model {}: modal analysis failed: {e}",
+            model.file.display(),
+            model.name
+        )
+    })
+}
+
 /// Model-file argument shared by the modal subcommands.
 #[derive(Debug, clap::Args)]
 struct ModelArg {
@@ -91,15 +103,4 @@ fn emit(text: &str) -> anyhow::Result<()> {
         Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.into()),
         _ => Ok(()),
     }
-}
-
-/// Rejects speeds and ratios no modal solve can take.
-fn check_speed_args(speed_rpm: f64, ratio: f64) -> anyhow::Result<()> {
-    if !(speed_rpm.is_finite() && speed_rpm >= 0.0) {
-        anyhow::bail!("--speed = {speed_rpm}: allowed: a finite speed ≥ 0 (rpm)");
-    }
-    if !(ratio.is_finite() && ratio > 0.0) {
-        anyhow::bail!("--ratio = {ratio}: allowed: a finite speed ratio κ > 0");
-    }
-    Ok(())
 }

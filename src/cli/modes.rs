@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use std::fmt::Write as _;
 
-use super::{ModelArg, emit, load_model};
+use super::{ModelArg, emit, load_model, modal, values};
 use crate::fe::SystemMatrices;
 use crate::modal::{Basis, Mode, ReducedSystem, Whirl};
 use crate::units::rad_per_s_from_rpm;
@@ -14,13 +14,13 @@ pub struct Args {
     #[command(flatten)]
     model: ModelArg,
     /// Inner-spool speed Ω1 (rpm).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = values::rpm)]
     speed: f64,
     /// Speed ratio κ = Ω2/Ω1.
-    #[arg(long, default_value_t = 1.6)]
+    #[arg(long, default_value_t = 1.6, value_parser = values::ratio)]
     ratio: f64,
     /// Number of modes to list.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::listed)]
     count: usize,
     /// Solve in the full basis instead of the reduced one.
     #[arg(long)]
@@ -54,7 +54,6 @@ struct Report {
 
 pub fn run(a: Args) -> anyhow::Result<()> {
     let mut text = String::new();
-    super::check_speed_args(a.speed, a.ratio)?;
     let model = load_model(a.model.model.as_deref())?;
     let system = SystemMatrices::assemble(&model);
     let basis = if a.full {
@@ -62,8 +61,11 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     } else {
         crate::modal::DEFAULT_BASIS
     };
-    let reduced = ReducedSystem::new(&system, basis);
-    let modes = reduced.modes_at(rad_per_s_from_rpm(a.speed), a.ratio, a.count);
+    let reduced = modal(&model, ReducedSystem::new(&system, basis))?;
+    let modes = modal(
+        &model,
+        reduced.modes_at(rad_per_s_from_rpm(a.speed), a.ratio, a.count),
+    )?;
     if a.json {
         let report = Report {
             model: model.name.clone(),

@@ -27,10 +27,10 @@ pub struct InspectArgs {
     /// Recording (.mcap).
     file: PathBuf,
     /// Spectral lines listed per accelerometer.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, value_parser = super::values::listed)]
     peaks: usize,
     /// Upper end of the peak search (Hz).
-    #[arg(long, default_value_t = 1200.0)]
+    #[arg(long, default_value_t = 1200.0, value_parser = super::values::positive_frequency_hz)]
     max_freq: f64,
 }
 

@@ -21,15 +21,19 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// Upper end of the full spectrum plot and of the peak search (Hz).
-    #[arg(long, default_value_t = 1200.0)]
+    #[arg(long, default_value_t = 1200.0, value_parser = super::values::positive_frequency_hz)]
     max_freq: f64,
     /// Zoom range of the spectrum plot (Hz), e.g. `--zoom 200 280`.
-    #[arg(long, num_args = 2, default_values_t = [200.0, 280.0])]
+    #[arg(long, num_args = 2, default_values_t = [200.0, 280.0],
+          value_parser = super::values::frequency_hz)]
     zoom: Vec<f64>,
     /// Spectral lines listed per channel.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = super::values::listed)]
     peaks: usize,
 }
+
+/// The files written into the output folder.
+const OUTPUT_FILES: [&str; 4] = ["summary.json", "spectrum.png", "waveform.png", "orbit.png"];
 
 #[derive(Serialize)]
 struct ChannelPeaks {
@@ -67,6 +71,15 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             "--max-freq = {}, --zoom high = {zoom_hi}: allowed: > 0 and ≤ the output Nyquist frequency {nyquist} Hz",
             a.max_freq
         );
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        anyhow::bail!(
+            "--out {}: exists and is not a directory; allowed: a new or existing directory",
+            a.out.display()
+        );
+    }
+    for name in OUTPUT_FILES {
+        crate::atomic::check_target(&a.out.join(name))?;
     }
     let response = simulate(&scenario)?;
     std::fs::create_dir_all(&a.out)

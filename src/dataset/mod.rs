@@ -8,10 +8,12 @@ pub mod manifest;
 pub mod merge;
 pub mod outdir;
 pub mod param;
+mod preflight;
 pub mod recorder;
 pub mod scenario;
 pub mod seeds;
 pub mod split;
+mod truncated_normal;
 
 pub use draw::{Class, Draw, draw, draw_attempt};
 pub use recorder::{record, record_to, severity_grade};

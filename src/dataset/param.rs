@@ -1,18 +1,24 @@
 //! A scenario parameter: a fixed value or a distribution to draw from.
 //! In TOML: `x = 3.0`, `x = { uniform = [lo, hi] }`,
 //! `x = { log_uniform = [lo, hi] }`,
-//! `x = { normal = { mean = m, std = s, low = a, high = b } }` (truncated by
-//! redrawing), `x = { choice = { values = [...], weights = [...] } }`.
+//! `x = { normal = { mean = m, std = s, low = a, high = b } }` (truncated to
+//! [a, b], drawn exactly by the inverse CDF),
+//! `x = { choice = { values = [...], weights = [...] } }`.
 
 use rand::RngExt;
 use rand::rngs::StdRng;
-use rand_distr::{Distribution, Normal};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
 
+use super::truncated_normal::{TruncatedNormal, window_probability};
 use crate::input::{Checker, InputError};
 
+/// Least probability the untruncated normal may give the window [low,
+/// high]: below it the window is almost surely a mistake (1e-9: the mean
+/// 6σ from the window).
+pub const MIN_WINDOW_PROBABILITY: f64 = 1e-9;
+
 /// A parameter as written.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Param {
     /// A fixed value.
@@ -29,7 +35,7 @@ pub enum Dist {
     Uniform([f64; 2]),
     /// Log-uniform on [lo, hi], 0 < lo.
     LogUniform([f64; 2]),
-    /// Normal, truncated to [low, high] by redrawing.
+    /// Normal, truncated to [low, high].
     Normal(NormalSpec),
     /// One of `values`, with relative `weights` (equal if absent).
     Choice(ChoiceSpec),
@@ -60,7 +66,56 @@ pub struct ChoiceSpec {
     pub weights: Vec<f64>,
 }
 
+/// A number is a fixed value, a table a distribution; a table is read as
+/// [`Dist`] so its own errors (an unknown distribution, a missing field)
+/// reach the user instead of serde's "did not match any variant of
+/// untagged enum".
+impl<'de> Deserialize<'de> for Param {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Param;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(
+                    "a number or a distribution table ({ uniform = [lo, hi] }, { log_uniform = \
+                     [lo, hi] }, { normal = { mean, std, low, high } }, { choice = { values, \
+                     weights } })",
+                )
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Param, E> {
+                Ok(Param::Fixed(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Param, E> {
+                Ok(Param::Fixed(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Param, E> {
+                Ok(Param::Fixed(v as f64))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Param, A::Error> {
+                Dist::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(Param::Drawn)
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
+
 impl Param {
+    /// The smallest and largest value a draw can take.
+    pub fn bounds(&self) -> (f64, f64) {
+        match self {
+            Param::Fixed(v) => (*v, *v),
+            Param::Drawn(Dist::Uniform([lo, hi]) | Dist::LogUniform([lo, hi])) => (*lo, *hi),
+            Param::Drawn(Dist::Normal(n)) => (n.low, n.high),
+            Param::Drawn(Dist::Choice(ch)) => ch
+                .values
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(*v), hi.max(*v))
+                }),
+        }
+    }
+
     /// Checks the parameter and that every value it can take lies in
     /// `[low, high]` (`allowed` describes that range, with its unit).
     pub fn check(
@@ -121,6 +176,18 @@ impl Param {
                         "within 5 std of [low, high]",
                     ));
                 }
+                let p = window_probability(n.mean, n.std, n.low, n.high);
+                if !(p >= MIN_WINDOW_PROBABILITY) {
+                    return Err(c.fail(
+                        &format!("{path}.normal"),
+                        &format!("low {} high {} (probability {p:.1e})", n.low, n.high),
+                        &format!(
+                            "a window [low, high] that the normal (mean {}, std {}) hits with \
+                             probability ≥ {MIN_WINDOW_PROBABILITY:e}",
+                            n.mean, n.std
+                        ),
+                    ));
+                }
                 Ok(())
             }
             Param::Drawn(Dist::Choice(ch)) => {
@@ -172,13 +239,7 @@ impl Param {
                 (lo.ln() + (hi.ln() - lo.ln()) * rng.random::<f64>()).exp()
             }
             Param::Drawn(Dist::Normal(n)) => {
-                let normal = Normal::new(n.mean, n.std).expect("checked: std > 0");
-                loop {
-                    let v = normal.sample(rng);
-                    if (n.low..=n.high).contains(&v) {
-                        return v;
-                    }
-                }
+                TruncatedNormal::new(n.mean, n.std, n.low, n.high).draw(rng.random::<f64>())
             }
             Param::Drawn(Dist::Choice(ch)) => {
                 let weights: Vec<f64> = if ch.weights.is_empty() {

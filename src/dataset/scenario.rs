@@ -210,6 +210,7 @@ impl DatasetScenario {
         let file: DatasetFile = load_toml(path)?;
         let model = Model::for_scenario(path, file.model.as_deref())?;
         check(&file, &model, path)?;
+        super::preflight::check(&file, &model, path)?;
         Ok(DatasetScenario {
             file,
             model,

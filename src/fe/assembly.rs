@@ -136,8 +136,13 @@ fn add_spring(global: &mut Mat<f64>, i: usize, j: Option<usize>, k: f64) {
 }
 
 /// M Φ diag(2 ζ ω_r) Φᵀ M over all undamped modes (mass-normalised Φ).
+/// Where (M, K) has no modes in floating point the damping is NaN: the
+/// modal analysis of the same matrices then reports why (assembly itself
+/// has no failure to report).
 fn modal_damping(mass: &Mat<f64>, stiffness: &Mat<f64>, ratio: f64) -> Mat<f64> {
-    let modes = UndampedModes::new(mass, stiffness);
+    let Ok(modes) = UndampedModes::new(mass, stiffness) else {
+        return Mat::from_fn(mass.nrows(), mass.ncols(), |_, _| f64::NAN);
+    };
     let mphi = mass * &modes.shapes;
     let n = modes.omega.len();
     let scaled = Mat::from_fn(mphi.nrows(), n, |i, r| {

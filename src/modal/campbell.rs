@@ -5,6 +5,7 @@
 use faer::c64;
 use serde::Serialize;
 
+use super::ModalError;
 use super::reduced::{Mode, ReducedSystem, mac};
 use super::whirl::Whirl;
 use crate::units::{hz_from_rpm, rad_per_s_from_rpm};
@@ -92,7 +93,7 @@ impl Campbell {
         speeds_rpm: &[f64],
         ratio: f64,
         branches: usize,
-    ) -> Campbell {
+    ) -> Result<Campbell, ModalError> {
         let candidates = branches + SPARE_MODES;
         let mut tracked: Vec<Vec<Mode>> = Vec::with_capacity(speeds_rpm.len());
         let range = speeds_rpm.last().unwrap_or(&0.0) - speeds_rpm.first().unwrap_or(&0.0);
@@ -102,10 +103,18 @@ impl Campbell {
             } else {
                 rpm
             };
-            let modes = system.modes_at(rad_per_s_from_rpm(solve_rpm), ratio, candidates);
+            let modes = system.modes_at(rad_per_s_from_rpm(solve_rpm), ratio, candidates)?;
+            let wanted = tracked.last().map_or(branches, Vec::len);
+            if modes.len() < wanted {
+                return Err(ModalError::TooFewModes {
+                    speed_rpm: rpm,
+                    found: modes.len(),
+                    branches: wanted,
+                });
+            }
             let next = match tracked.last() {
-                None if k == 0 => modes.into_iter().take(branches).collect(),
-                _ => follow(tracked.last().expect("previous speed"), modes),
+                None => modes.into_iter().take(branches).collect(),
+                Some(previous) => follow(previous, modes),
             };
             tracked.push(next);
         }
@@ -150,7 +159,7 @@ impl Campbell {
                             (speeds_rpm[k], gap(k)),
                             reference,
                             candidates,
-                        );
+                        )?;
                         critical_speeds.push(CriticalSpeed {
                             speed_rpm: rpm,
                             frequency_hz: mode.frequency_hz,
@@ -163,12 +172,12 @@ impl Campbell {
             }
         }
         critical_speeds.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
-        Campbell {
+        Ok(Campbell {
             ratio,
             speeds_rpm: speeds_rpm.to_vec(),
             branches,
             critical_speeds,
-        }
+        })
     }
 
     /// Forward-whirl critical speeds on the inner spool's 1× line (rpm):
@@ -183,7 +192,9 @@ impl Campbell {
 }
 
 /// Assigns each previous branch the candidate of highest MAC, greedily from
-/// the best-correlated pair down, so no candidate serves two branches.
+/// the best-correlated pair down, so no candidate serves two branches
+/// (there are at least as many candidates as branches: checked by the
+/// caller).
 fn follow(previous: &[Mode], candidates: Vec<Mode>) -> Vec<Mode> {
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (b, p) in previous.iter().enumerate() {
@@ -221,15 +232,19 @@ fn refine_crossing(
     mut hi: (f64, f64),
     reference: &[c64],
     candidates: usize,
-) -> (f64, Mode) {
+) -> Result<(f64, Mode), ModalError> {
     let mut best = None;
     for _ in 0..CRITICAL_ITERATIONS {
         let rpm = lo.0 - lo.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
         let mode = system
-            .modes_at(rad_per_s_from_rpm(rpm), ratio, candidates)
+            .modes_at(rad_per_s_from_rpm(rpm), ratio, candidates)?
             .into_iter()
             .max_by(|a, b| mac(reference, &a.coords).total_cmp(&mac(reference, &b.coords)))
-            .expect("at least one mode");
+            .ok_or(ModalError::TooFewModes {
+                speed_rpm: rpm,
+                found: 0,
+                branches: 1,
+            })?;
         let gap = mode.frequency_hz - order * hz_from_rpm(rpm);
         if gap.signum() == lo.1.signum() {
             lo = (rpm, gap);
@@ -238,7 +253,7 @@ fn refine_crossing(
         }
         best = Some((rpm, mode));
     }
-    best.expect("at least one iteration")
+    Ok(best.expect("CRITICAL_ITERATIONS ≥ 1"))
 }
 
 /// Forward or backward, whichever most points show.

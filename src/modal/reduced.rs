@@ -9,6 +9,7 @@
 
 use faer::{Mat, c64};
 
+use super::ModalError;
 use super::undamped::UndampedModes;
 use super::whirl::{Whirl, forward_fraction};
 use crate::fe::assembly::SystemMatrices;
@@ -63,7 +64,7 @@ pub struct ReducedSystem {
 
 impl ReducedSystem {
     /// Projects the system matrices on the chosen basis.
-    pub fn new(system: &SystemMatrices, basis: Basis) -> ReducedSystem {
+    pub fn new(system: &SystemMatrices, basis: Basis) -> Result<ReducedSystem, ModalError> {
         Self::with_attachments(system, basis, &[])
     }
 
@@ -78,8 +79,17 @@ impl ReducedSystem {
         system: &SystemMatrices,
         basis: Basis,
         load_dofs: &[usize],
-    ) -> ReducedSystem {
-        let modes = UndampedModes::new(&system.mass, &system.stiffness);
+    ) -> Result<ReducedSystem, ModalError> {
+        let modes = UndampedModes::new(&system.mass, &system.stiffness)?;
+        for (name, m) in [
+            ("damping", &system.damping),
+            ("gyroscopic", &system.gyro_inner),
+            ("gyroscopic", &system.gyro_outer),
+        ] {
+            if !(0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite())) {
+                return Err(ModalError::NotFinite(name));
+            }
+        }
         let n = modes.omega.len();
         let r = match basis {
             Basis::Full => n,
@@ -98,10 +108,18 @@ impl ReducedSystem {
                 let reduced = UndampedModes::new(
                     &(v.transpose() * &system.mass * &v),
                     &(v.transpose() * &system.stiffness * &v),
-                );
-                Self::from_basis(system, &v * &reduced.shapes, reduced.omega_squared)
+                )?;
+                Ok(Self::from_basis(
+                    system,
+                    &v * &reduced.shapes,
+                    reduced.omega_squared,
+                ))
             }
-            _ => Self::from_basis(system, phi, modes.omega_squared[..r].to_vec()),
+            _ => Ok(Self::from_basis(
+                system,
+                phi,
+                modes.omega_squared[..r].to_vec(),
+            )),
         }
     }
 
@@ -157,7 +175,12 @@ impl ReducedSystem {
     /// (rad/s) and speed ratio κ (Ω2 = κ Ω1), ascending in frequency.
     /// Overdamped (real) eigenvalues, and modes damped above
     /// [`MAX_DAMPING_RATIO`], are left out.
-    pub fn modes_at(&self, omega_inner: f64, ratio: f64, count: usize) -> Vec<Mode> {
+    pub fn modes_at(
+        &self,
+        omega_inner: f64,
+        ratio: f64,
+        count: usize,
+    ) -> Result<Vec<Mode>, ModalError> {
         let r = self.size();
         let d = self.damping_at(omega_inner, ratio);
         let a = Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
@@ -178,9 +201,10 @@ impl ReducedSystem {
             }
             (false, false) => -d[(i - r, j - r)],
         });
-        let evd = a
-            .eigen()
-            .expect("eigenproblem of a finite state matrix converges");
+        if !(0..2 * r).all(|j| (0..2 * r).all(|i| a[(i, j)].is_finite())) {
+            return Err(ModalError::NotFinite("state"));
+        }
+        let evd = a.eigen().map_err(|_| ModalError::NoConvergence("damped"))?;
         let values = evd.S().column_vector();
         let vectors = evd.U();
         let mut order: Vec<usize> = (0..2 * r)
@@ -188,13 +212,13 @@ impl ReducedSystem {
             .collect();
         order.sort_by(|&p, &q| values[p].im.total_cmp(&values[q].im));
         order.truncate(count);
-        order
+        Ok(order
             .into_iter()
             .map(|k| {
                 let coords: Vec<c64> = (0..r).map(|i| vectors[(i, k)] / self.scale[i]).collect();
                 self.mode(values[k], coords)
             })
-            .collect()
+            .collect())
     }
 
     fn mode(&self, eigenvalue: c64, coords: Vec<c64>) -> Mode {

@@ -3,6 +3,8 @@
 use faer::Mat;
 use nalgebra::DMatrix;
 
+use super::ModalError;
+
 /// Natural frequencies and mass-normalised mode shapes (Φᵀ M Φ = I).
 #[derive(Debug, Clone)]
 pub struct UndampedModes {
@@ -28,36 +30,50 @@ impl UndampedModes {
     /// decades) faer 0.24's `self_adjoint_eigen` returned a spurious 8 Hz
     /// "rigid-body" mode and split degenerate pairs by 3e-6, where
     /// nalgebra kept the pairs equal to 1e-13.
-    pub fn new(mass: &Mat<f64>, stiffness: &Mat<f64>) -> UndampedModes {
+    pub fn new(mass: &Mat<f64>, stiffness: &Mat<f64>) -> Result<UndampedModes, ModalError> {
         let n = mass.nrows();
+        let finite = |a: &Mat<f64>| (0..n).all(|j| (0..n).all(|i| a[(i, j)].is_finite()));
+        if !finite(mass) {
+            return Err(ModalError::NotFinite("mass"));
+        }
+        if !finite(stiffness) {
+            return Err(ModalError::NotFinite("stiffness"));
+        }
         let d: Vec<f64> = (0..n).map(|i| 1.0 / mass[(i, i)].sqrt()).collect();
+        if !d.iter().all(|v| v.is_finite()) {
+            return Err(ModalError::MassNotDefinite);
+        }
         let scaled = |a: &Mat<f64>| DMatrix::from_fn(n, n, |i, j| d[i] * a[(i, j)] * d[j]);
         let l = scaled(mass)
             .cholesky()
-            .expect("the mass matrix of a checked model is positive definite")
+            .ok_or(ModalError::MassNotDefinite)?
             .l();
         // X = L⁻¹ K L⁻ᵀ, by two triangular solves.
-        let y = l
-            .solve_lower_triangular(&scaled(stiffness))
-            .expect("Cholesky factor has a positive diagonal");
-        let x = l
-            .solve_lower_triangular(&y.transpose())
-            .expect("Cholesky factor has a positive diagonal");
+        let triangular = |r: Option<DMatrix<f64>>| r.ok_or(ModalError::MassNotDefinite);
+        let y = triangular(l.solve_lower_triangular(&scaled(stiffness)))?;
+        let x = triangular(l.solve_lower_triangular(&y.transpose()))?;
         let sym = (&x + x.transpose()) * 0.5;
-        let evd = sym.symmetric_eigen();
+        if !sym.iter().all(|v| v.is_finite()) {
+            return Err(ModalError::NotFinite("scaled stiffness"));
+        }
+        // nalgebra's default: ε tolerance, here with a bound on the sweeps
+        // (its default, 0, never gives up); converged results are the same.
+        let evd = sym
+            .try_symmetric_eigen(f64::EPSILON, 1000 * n.max(1))
+            .ok_or(ModalError::NoConvergence("undamped"))?;
         let mut order: Vec<usize> = (0..n).collect();
         order.sort_by(|&a, &b| evd.eigenvalues[a].total_cmp(&evd.eigenvalues[b]));
         let v = DMatrix::from_fn(n, n, |i, k| evd.eigenvectors[(i, order[k])]);
-        let phi = l
-            .transpose()
-            .solve_upper_triangular(&v)
-            .expect("Cholesky factor has a positive diagonal");
+        let phi = triangular(l.transpose().solve_upper_triangular(&v))?;
         let omega_squared: Vec<f64> = order.iter().map(|&k| evd.eigenvalues[k]).collect();
-        UndampedModes {
+        if !(omega_squared.iter().all(|v| v.is_finite()) && phi.iter().all(|v| v.is_finite())) {
+            return Err(ModalError::NotFinite("mode shape"));
+        }
+        Ok(UndampedModes {
             omega: omega_squared.iter().map(|w2| w2.max(0.0).sqrt()).collect(),
             omega_squared,
             shapes: Mat::from_fn(n, n, |i, k| d[i] * phi[(i, k)]),
-        }
+        })
     }
 
     /// Natural frequencies in Hz.

@@ -5,6 +5,7 @@
 //! by [`validate`]; the rest of rubsim only sees [`Model`].
 
 pub mod file;
+mod grounding;
 mod refine;
 mod validate;
 
@@ -13,6 +14,8 @@ use std::path::Path;
 /// Errors of model files are input errors.
 pub use crate::input::InputError as ModelError;
 pub use file::{ComponentKind, DampingSpec};
+pub use grounding::{FreeMotion, free_motion};
+pub use validate::range;
 
 use crate::fe::beam::BeamSection;
 
@@ -103,6 +106,8 @@ pub struct Support {
 pub struct Model {
     /// Name from the model file.
     pub name: String,
+    /// The file it was read from (named in errors).
+    pub file: std::path::PathBuf,
     /// Axial position z of every node (m).
     pub node_z: Vec<f64>,
     /// Beam chains in node order.
@@ -139,6 +144,24 @@ impl Model {
                 crate::cli::DEFAULT_MODEL,
                 Path::new("scenarios/models/drbc.toml (built in)"),
             ),
+        }
+    }
+
+    /// Refuses a model with a part free to move as a rigid body (see
+    /// [`grounding`]): its stiffness matrix is singular, so it has no static
+    /// equilibrium and a forced response of it is meaningless.
+    pub fn require_grounded(&self) -> Result<(), ModelError> {
+        match free_motion(self) {
+            None => Ok(()),
+            Some(free) => Err(crate::input::Checker::new(&self.file).fail(
+                "supports",
+                &format!(
+                    "component \"{}\" free to move as a rigid body in {}",
+                    free.component, free.plane
+                ),
+                "supports (stiffness > 0) that hold every component to ground, directly or \
+                 through other components, at two or more axial positions in x and in y",
+            )),
         }
     }
 

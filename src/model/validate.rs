@@ -7,6 +7,36 @@ use super::file::{ComponentKind, DampingSpec, MaterialSpec, ModelFile};
 use super::{BladeRow, Component, Model, ModelError, RigidMass, Spool, Support};
 use crate::fe::beam::{BeamEffects, BeamSection};
 use crate::input::Checker;
+use crate::limits::{MAX_BLADES, MAX_DOF};
+
+/// Ranges that keep the finite-element matrices and the modal solve in
+/// floating-point range (beyond them the mass matrix loses definiteness or
+/// the eigensolver stops converging), each far beyond any rotor (SI).
+pub mod range {
+    /// Lengths and diameters of beams and disks (m).
+    pub const LENGTH: (f64, f64) = (1e-4, 1e3);
+    /// Young's modulus (Pa): soft rubber to diamond, with margin.
+    pub const MODULUS: (f64, f64) = (1e5, 1e13);
+    /// Density (kg/m³): foams to the densest metals, with margin.
+    pub const DENSITY: (f64, f64) = (1.0, 1e5);
+    /// Axial position of a component's first node (m).
+    pub const AXIAL: f64 = 1e4;
+    /// Mass of one blade (kg).
+    pub const BLADE_MASS: f64 = 1e4;
+    /// Support stiffness (N/m).
+    pub const STIFFNESS: f64 = 1e15;
+    /// Support damping (N·s/m).
+    pub const DAMPING: f64 = 1e12;
+    /// Rayleigh α (1/s) and β (s).
+    pub const ALPHA: f64 = 1e5;
+    /// Rayleigh β (s): ζ = βω/2 is already 30 at 10 Hz.
+    pub const BETA: f64 = 1.0;
+}
+
+/// "a finite number in [lo, hi] (unit)".
+fn between(lo: f64, hi: f64, unit: &str) -> String {
+    format!("a finite number from {lo:e} to {hi:e} ({unit})")
+}
 
 /// Checks values and resolves names and node numbers.
 pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> {
@@ -22,6 +52,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut node_z = Vec::new();
     for (ci, comp) in spec.components.iter().enumerate() {
         let at = format!("components[{ci}]");
+        c.within(
+            &format!("{at}.axial_start"),
+            comp.axial_start,
+            -range::AXIAL,
+            range::AXIAL,
+            &between(-range::AXIAL, range::AXIAL, "m"),
+        )?;
         if components.iter().any(|k: &Component| k.name == comp.name) {
             return Err(c.fail(
                 &format!("{at}.name"),
@@ -29,7 +66,6 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
                 "a name no other component has",
             ));
         }
-        c.finite(&format!("{at}.axial_start"), comp.axial_start)?;
         if comp.sections.is_empty() {
             return Err(c.fail(&format!("{at}.sections"), "[]", "at least one section"));
         }
@@ -42,9 +78,28 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
             if s.elements == 0 {
                 return Err(c.fail(&format!("{at}.elements"), "0", "an integer ≥ 1"));
             }
-            c.positive(&format!("{at}.length"), s.length, "m")?;
-            c.positive(&format!("{at}.outer_diameter"), s.outer_diameter, "m")?;
+            c.length(&format!("{at}.length"), s.length)?;
+            c.length(&format!("{at}.outer_diameter"), s.outer_diameter)?;
             c.bore(&at, s.inner_diameter, s.outer_diameter)?;
+            let element = s.length / s.elements as f64;
+            if element < range::LENGTH.0 {
+                return Err(c.fail(
+                    &format!("{at}.elements"),
+                    &s.elements.to_string(),
+                    &format!(
+                        "at most {} elements, so that each is ≥ {:e} m long",
+                        (s.length / range::LENGTH.0).floor(),
+                        range::LENGTH.0
+                    ),
+                ));
+            }
+            let nodes = node_z.len() as u64 + s.elements as u64;
+            MAX_DOF
+                .check(
+                    "the model",
+                    nodes.saturating_mul(super::DOF_PER_NODE as u64),
+                )
+                .map_err(|e| c.fail(&format!("{at}.elements"), &s.elements.to_string(), &e.to_string()))?;
             let material_name = s.material.as_deref().unwrap_or(&comp.material);
             let material_field = match &s.material {
                 Some(_) => format!("{at}.material"),
@@ -85,10 +140,11 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut disks = Vec::new();
     for (i, d) in spec.disks.iter().enumerate() {
         let at = format!("disks[{i}]");
+        c.unique(&format!("{at}.name"), &d.name, &spec.disks[..i], |o| &o.name, "disk")?;
         let node = c.node(&format!("{at}.node"), d.node, nodes)?;
-        c.positive(&format!("{at}.outer_diameter"), d.outer_diameter, "m")?;
+        c.length(&format!("{at}.outer_diameter"), d.outer_diameter)?;
         c.bore(&at, d.inner_diameter, d.outer_diameter)?;
-        c.positive(&format!("{at}.thickness"), d.thickness, "m")?;
+        c.length(&format!("{at}.thickness"), d.thickness)?;
         let m = c.lookup(spec, &format!("{at}.material"), &d.material)?;
         disks.push(disk_inertia(
             &d.name,
@@ -103,12 +159,28 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut blade_rows = Vec::new();
     for (i, b) in spec.blade_rows.iter().enumerate() {
         let at = format!("blade_rows[{i}]");
+        c.unique(&format!("{at}.name"), &b.name, &spec.blade_rows[..i], |o| &o.name, "blade row")?;
         let node = c.node(&format!("{at}.node"), b.node, nodes)?;
         if b.count == 0 {
             return Err(c.fail(&format!("{at}.count"), "0", "an integer ≥ 1"));
         }
-        c.non_negative(&format!("{at}.blade_mass"), b.blade_mass, "kg")?;
-        c.non_negative(&format!("{at}.radius"), b.radius, "m")?;
+        MAX_BLADES
+            .check("the row", b.count as u64)
+            .map_err(|e| c.fail(&format!("{at}.count"), &b.count.to_string(), &e.to_string()))?;
+        c.within(
+            &format!("{at}.blade_mass"),
+            b.blade_mass,
+            0.0,
+            range::BLADE_MASS,
+            &between(0.0, range::BLADE_MASS, "kg"),
+        )?;
+        c.within(
+            &format!("{at}.radius"),
+            b.radius,
+            0.0,
+            range::LENGTH.1,
+            &between(0.0, range::LENGTH.1, "m"),
+        )?;
         blade_rows.push(BladeRow {
             name: b.name.clone(),
             node,
@@ -121,6 +193,7 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut supports = Vec::new();
     for (i, s) in spec.supports.iter().enumerate() {
         let at = format!("supports[{i}]");
+        c.unique(&format!("{at}.name"), &s.name, &spec.supports[..i], |o| &o.name, "support")?;
         let node = c.node(&format!("{at}.node"), s.node, nodes)?;
         let to = match s.to {
             Some(t) if t == s.node => {
@@ -137,10 +210,15 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
         let ky = s.stiffness_y.unwrap_or(kx);
         let cx = s.damping;
         let cy = s.damping_y.unwrap_or(cx);
-        c.non_negative(&format!("{at}.stiffness"), kx, "N/m")?;
-        c.non_negative(&format!("{at}.stiffness_y"), ky, "N/m")?;
-        c.non_negative(&format!("{at}.damping"), cx, "N·s/m")?;
-        c.non_negative(&format!("{at}.damping_y"), cy, "N·s/m")?;
+        for (field, v, max, unit) in [
+            ("stiffness", kx, range::STIFFNESS, "N/m"),
+            ("stiffness_y", ky, range::STIFFNESS, "N/m"),
+            ("damping", cx, range::DAMPING, "N·s/m"),
+            ("damping_y", cy, range::DAMPING, "N·s/m"),
+        ] {
+            c.non_negative(&format!("{at}.{field}"), v, unit)?;
+            c.within(&format!("{at}.{field}"), v, 0.0, max, &between(0.0, max, unit))?;
+        }
         supports.push(Support {
             name: s.name.clone(),
             node,
@@ -152,19 +230,32 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
 
     match spec.damping {
         DampingSpec::Rayleigh { alpha, beta } => {
-            c.non_negative("damping.alpha", alpha, "1/s")?;
-            c.non_negative("damping.beta", beta, "s")?;
+            c.within(
+                "damping.alpha",
+                alpha,
+                0.0,
+                range::ALPHA,
+                &between(0.0, range::ALPHA, "1/s"),
+            )?;
+            c.within(
+                "damping.beta",
+                beta,
+                0.0,
+                range::BETA,
+                &between(0.0, range::BETA, "s"),
+            )?;
         }
         DampingSpec::Modal { ratio } => {
             c.finite("damping.ratio", ratio)?;
             if !(0.0..1.0).contains(&ratio) {
-                return Err(c.fail("damping.ratio", &ratio.to_string(), "0 ≤ ratio < 1"));
+                return Err(c.fail("damping.ratio", &crate::input::number(ratio), "0 ≤ ratio < 1"));
             }
         }
     }
 
     Ok(Model {
         name: spec.name.clone(),
+        file: path.to_path_buf(),
         node_z,
         components,
         disks,
@@ -200,6 +291,17 @@ fn disk_inertia(
 trait ModelChecks {
     /// A bore: 0 ≤ d < D.
     fn bore(&self, at: &str, inner: f64, outer: f64) -> Result<(), ModelError>;
+    /// A length or diameter in [`range::LENGTH`].
+    fn length(&self, at: &str, v: f64) -> Result<(), ModelError>;
+    /// A name that none of `earlier` has.
+    fn unique<T>(
+        &self,
+        at: &str,
+        name: &str,
+        earlier: &[T],
+        name_of: impl Fn(&T) -> &String,
+        kind: &str,
+    ) -> Result<(), ModelError>;
     /// A material's constants.
     fn material(&self, at: &str, m: &MaterialSpec) -> Result<(), ModelError>;
     /// A material by name.
@@ -218,22 +320,52 @@ impl ModelChecks for Checker {
         } else {
             Err(self.fail(
                 &format!("{at}.inner_diameter"),
-                &inner.to_string(),
+                &crate::input::number(inner),
                 &format!("0 ≤ inner_diameter < outer_diameter = {outer} (m)"),
             ))
+        }
+    }
+
+    fn length(&self, at: &str, v: f64) -> Result<(), ModelError> {
+        self.positive(at, v, "m")?;
+        let (lo, hi) = range::LENGTH;
+        self.within(at, v, lo, hi, &between(lo, hi, "m"))
+    }
+
+    fn unique<T>(
+        &self,
+        at: &str,
+        name: &str,
+        earlier: &[T],
+        name_of: impl Fn(&T) -> &String,
+        kind: &str,
+    ) -> Result<(), ModelError> {
+        match earlier.iter().position(|o| name_of(o) == name) {
+            Some(k) => Err(self.fail(
+                at,
+                &format!("\"{name}\""),
+                &format!("a name no other {kind} has (entry {k} has it too)"),
+            )),
+            None => Ok(()),
         }
     }
 
     fn material(&self, at: &str, m: &MaterialSpec) -> Result<(), ModelError> {
         self.positive(&format!("{at}.youngs_modulus"), m.youngs_modulus, "Pa")?;
         self.positive(&format!("{at}.density"), m.density, "kg/m³")?;
+        let (lo, hi) = range::MODULUS;
+        let modulus = &format!("{at}.youngs_modulus");
+        self.within(modulus, m.youngs_modulus, lo, hi, &between(lo, hi, "Pa"))?;
+        let (lo, hi) = range::DENSITY;
+        let density = &format!("{at}.density");
+        self.within(density, m.density, lo, hi, &between(lo, hi, "kg/m³"))?;
         let nu = m.poisson_ratio;
         if nu.is_finite() && nu > -1.0 && nu < 0.5 {
             Ok(())
         } else {
             Err(self.fail(
                 &format!("{at}.poisson_ratio"),
-                &nu.to_string(),
+                &crate::input::number(nu),
                 "−1 < ν < 0.5",
             ))
         }

@@ -20,7 +20,7 @@ use super::error::{Result, SensorError, require};
 use crate::units::rad_per_s_from_rpm;
 
 /// Most pulses one call may produce (memory guard: 8e8 bytes of times).
-const MAX_PULSES: f64 = 1e8;
+pub const MAX_PULSES: f64 = 1e8;
 
 /// The tach channel of one spool.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,6 +34,25 @@ pub struct TachSpec {
     /// error, not truncated (a pulse within a few σ of 0 or T may be stamped
     /// just outside the record; the count stays that of the revolutions).
     pub jitter_s: f64,
+}
+
+impl TachSpec {
+    /// Checks the fields (before any run: a scenario's tach is checked on
+    /// load, not when the first recording is assembled).
+    pub fn validate(&self) -> Result<()> {
+        require(
+            (0.0..TAU).contains(&self.key_angle_rad),
+            "tach.key_angle_rad",
+            self.key_angle_rad,
+            "≥ 0 and < 2π (rad)",
+        )?;
+        require(
+            self.jitter_s.is_finite() && self.jitter_s >= 0.0,
+            "tach.jitter_s",
+            self.jitter_s,
+            "finite and ≥ 0 (s)",
+        )
+    }
 }
 
 /// Pulse times (s) over [0, `duration_s`] of a spool at constant
@@ -69,18 +88,7 @@ pub fn tach_pulses_from_angle(
         duration_s,
         "finite and > 0 (s)",
     )?;
-    require(
-        (0.0..TAU).contains(&spec.key_angle_rad),
-        "tach.key_angle_rad",
-        spec.key_angle_rad,
-        "≥ 0 and < 2π (rad)",
-    )?;
-    require(
-        spec.jitter_s.is_finite() && spec.jitter_s >= 0.0,
-        "tach.jitter_s",
-        spec.jitter_s,
-        "finite and ≥ 0 (s)",
-    )?;
+    spec.validate()?;
     let start = angle_rad(0.0);
     let turned = angle_rad(duration_s) - start;
     require(

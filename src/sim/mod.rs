@@ -43,6 +43,16 @@ pub enum SimError {
     /// The resampling filter could not be built for the output rate.
     #[error("resampling to the output rate: {0}")]
     Resampling(String),
+    /// The modal basis of the scenario's model could not be computed.
+    #[error("scenario {scenario}: model {model}: modal analysis failed: {source}")]
+    Modal {
+        /// Scenario name.
+        scenario: String,
+        /// Model name.
+        model: String,
+        /// Why.
+        source: crate::modal::ModalError,
+    },
     /// The implicit contact solve failed.
     #[error(
         "scenario {scenario}: the contact Newton iteration did not converge at t = {time_s:.6} s; try a smaller time step"
@@ -70,13 +80,13 @@ pub fn basis_cutoff_hz(s: &Scenario) -> f64 {
 /// Runs a scenario at the internal rate; `pad` (s) is kept before and
 /// after the recording for the resampling filter.
 pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
-    run_reduced(s, &default_basis(s), pad, track_energy)
+    run_reduced(s, &default_basis(s)?, pad, track_energy)
 }
 
 /// The default simulation basis: undamped modes up to [`basis_cutoff_hz`],
 /// plus attachment modes at the rub and unbalance DOF (x and y), so the
 /// static compliance where forces act is exact.
-pub fn default_basis(s: &Scenario) -> ReducedSystem {
+pub fn default_basis(s: &Scenario) -> Result<ReducedSystem, SimError> {
     let system = SystemMatrices::assemble(&s.model);
     let nodes = s
         .rub
@@ -88,7 +98,13 @@ pub fn default_basis(s: &Scenario) -> ReducedSystem {
         .collect();
     dofs.sort_unstable();
     dofs.dedup();
-    ReducedSystem::with_attachments(&system, Basis::Cutoff(basis_cutoff_hz(s)), &dofs)
+    ReducedSystem::with_attachments(&system, Basis::Cutoff(basis_cutoff_hz(s)), &dofs).map_err(
+        |source| SimError::Modal {
+            scenario: s.name.clone(),
+            model: s.model.name.clone(),
+            source,
+        },
+    )
 }
 
 /// Runs a scenario in a given reduced basis (e.g. the full one, to check

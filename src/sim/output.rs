@@ -52,7 +52,7 @@ pub struct Response {
 
 /// Simulates a scenario and resamples it to the output rate.
 pub fn simulate(s: &Scenario) -> Result<Response, SimError> {
-    simulate_in(s, &super::default_basis(s))
+    simulate_in(s, &super::default_basis(s)?)
 }
 
 /// Simulates in a given basis (e.g. the full one, to check the default).

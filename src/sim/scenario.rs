@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::input::{Checker, InputError, load_toml};
+use crate::limits::{MAX_BLADES, MAX_RUN_SAMPLES, MAX_STEPS};
 use crate::model::{DOF_PER_NODE, Model};
 use crate::rub::{Clearance, ContactLaw, Dent, DentProfile};
 
@@ -164,6 +165,16 @@ pub(crate) fn check_time_grid(c: &Checker, g: TimeGrid) -> Result<(), InputError
     c.non_negative("integration.settle", g.settle, "s")?;
     c.positive("integration.duration", g.duration, "s")?;
     c.positive("integration.output_rate_hz", g.output_rate_hz, "Hz")?;
+    if (g.duration * g.output_rate_hz).round() < 1.0 {
+        return Err(c.fail(
+            "integration.duration",
+            &crate::input::number(g.duration),
+            &format!(
+                "at least one output sample: ≥ 1/integration.output_rate_hz = {:e} s",
+                1.0 / g.output_rate_hz
+            ),
+        ));
+    }
     c.within(
         "integration.max_rms_growth",
         g.max_rms_growth,
@@ -341,6 +352,7 @@ impl Scenario {
     /// Checks a parsed scenario against its model; `path` names it in errors.
     pub fn check(file: ScenarioFile, model: Model, path: &Path) -> Result<Scenario, InputError> {
         let c = Checker::new(path);
+        model.require_grounded()?;
         let op = file.operating;
         c.positive("operating.speed_rpm", op.speed_rpm, "rpm")?;
         c.positive("operating.ratio", op.ratio, "κ = Ω2/Ω1")?;
@@ -403,7 +415,7 @@ impl Scenario {
         for (i, p) in outputs.iter().enumerate() {
             c.node(&format!("outputs[{i}].node"), p.node, model.node_count())?;
         }
-        Ok(Scenario {
+        let scenario = Scenario {
             name: file.name.clone(),
             spin: crate::units::rad_per_s_from_rpm(op.speed_rpm),
             ratio: op.ratio,
@@ -413,8 +425,33 @@ impl Scenario {
             outputs,
             model,
             file,
-        })
+        };
+        check_work(&c, &scenario)?;
+        Ok(scenario)
     }
+}
+
+/// Refuses a run beyond the step and memory limits, and a time grid the
+/// output resampling filter cannot serve, before anything is simulated.
+fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
+    let plan = super::StepPlan::for_scenario(s, 0.0);
+    let limit = |e: crate::limits::LimitError| c.fail("integration", "the time grid", &e.to_string());
+    let steps = plan.steps as f64;
+    MAX_STEPS
+        .check_f64("the run (settle + duration at the internal step)", steps)
+        .map_err(limit)?;
+    let series = (s.outputs.len() + 2) as f64;
+    MAX_RUN_SAMPLES
+        .check_f64("the run's outputs at the internal rate", steps * series)
+        .map_err(limit)?;
+    if let Some(blades) = s.rub.as_ref().map(|r| r.blades) {
+        MAX_BLADES
+            .check("the rub", blades as u64)
+            .map_err(|e| c.fail("rub.blade_row", "its blade count", &e.to_string()))?;
+    }
+    super::output::output_decimator(s.integration.output_rate_hz, plan.oversampling)
+        .map(drop)
+        .map_err(|e| c.fail("integration", "the time grid", &e.to_string()))
 }
 
 fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError> {
