@@ -172,11 +172,7 @@ impl Checker {
         if v.is_finite() && v > 0.0 {
             Ok(())
         } else {
-            Err(self.fail(
-                path,
-                &number(v),
-                &format!("a finite number > 0 ({unit})"),
-            ))
+            Err(self.fail(path, &number(v), &format!("a finite number > 0 ({unit})")))
         }
     }
 
@@ -185,11 +181,7 @@ impl Checker {
         if v.is_finite() && v >= 0.0 {
             Ok(())
         } else {
-            Err(self.fail(
-                path,
-                &number(v),
-                &format!("a finite number ≥ 0 ({unit})"),
-            ))
+            Err(self.fail(path, &number(v), &format!("a finite number ≥ 0 ({unit})")))
         }
     }
 

@@ -41,8 +41,8 @@ pub const MAX_STEPS: Limit = Limit {
     unit: "integration steps",
 };
 
-/// Samples one run holds at the internal rate: integration steps × (probes
-/// + 2 rub-force components), 8 bytes each (2e8: 1.6 GB). A dataset run
+/// Samples one run holds at the internal rate: integration steps times
+/// (probes + 2 rub-force components), 8 bytes each (2e8: 1.6 GB). A dataset run
 /// has two probes per radial sensor, one per x or y sensor.
 pub const MAX_RUN_SAMPLES: Limit = Limit {
     env: "RUBSIM_MAX_RUN_SAMPLES",

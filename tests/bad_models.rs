@@ -82,22 +82,39 @@ fn a_missing_model_file_is_an_error_not_a_panic() {
 
 #[test]
 fn bad_command_line_values_are_refused() {
-    for (args, expect) in [
-        (vec!["modes", "--ratio", "0"], "--ratio = 0"),
-        (vec!["modes", "--speed=-5"], "--speed = -5"),
+    // Values a flag can never take are refused by the parser (exit 2,
+    // naming the flag and the value); combinations by the command (exit 1).
+    for (args, code, expect) in [
+        (
+            vec!["modes", "--ratio", "0"],
+            2,
+            "invalid value '0' for '--ratio",
+        ),
+        (
+            vec!["modes", "--speed=-5"],
+            2,
+            "invalid value '-5' for '--speed",
+        ),
         (
             vec!["campbell", "--from", "5000", "--to", "1000"],
+            1,
             "--to = 1000",
         ),
-        (vec!["campbell", "--steps", "1"], "--steps = 1"),
+        (
+            vec!["campbell", "--steps", "1"],
+            2,
+            "invalid value '1' for '--steps",
+        ),
         (
             vec!["campbell", "--steps", "3", "--out", "plot.jpg"],
+            1,
             ".png or .svg",
         ),
     ] {
         let out = rubsim(&args);
         let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {stderr}");
         assert!(stderr.contains(expect), "{args:?}: {stderr}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{args:?}: {stderr}");
     }
 }

@@ -76,7 +76,7 @@ fn bad_shard_and_ratio_values_are_named() {
     fails_with(&run(&args), &["0.8,0.3,0.1", "allowed"]);
     let mut args = gen_args(&scenario, &out);
     args.extend(["--jobs".into(), "0".into()]);
-    fails_with(&run(&args), &["--jobs 0", "allowed"]);
+    fails_with(&run(&args), &["'0' for '--jobs", "allowed"]);
     assert!(!out.exists() || contents(&out).len() <= 1);
 }
 

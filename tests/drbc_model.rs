@@ -28,7 +28,9 @@ fn drbc() -> Model {
 /// First four distinct undamped frequencies at rest (each is a plane pair).
 fn first_four_hz(model: &Model) -> [f64; 4] {
     let s = SystemMatrices::assemble(model);
-    let hz = UndampedModes::new(&s.mass, &s.stiffness).unwrap().frequencies_hz();
+    let hz = UndampedModes::new(&s.mass, &s.stiffness)
+        .unwrap()
+        .frequencies_hz();
     std::array::from_fn(|k| {
         assert!(rel(hz[2 * k], hz[2 * k + 1]).abs() < 1e-9, "pair {k}");
         hz[2 * k]
@@ -203,7 +205,10 @@ fn full_solve_matches_independent_qz_solve() {
         })
         .collect();
     qz.sort_by(f64::total_cmp);
-    let full = ReducedSystem::new(&system, Basis::Full).unwrap().modes_at(omega, RATIO, 8).unwrap();
+    let full = ReducedSystem::new(&system, Basis::Full)
+        .unwrap()
+        .modes_at(omega, RATIO, 8)
+        .unwrap();
     for (k, m) in full.iter().enumerate() {
         println!(
             "mode {}: modal {:.6} Hz, QZ {:.6} Hz",

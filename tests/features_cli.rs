@@ -257,10 +257,13 @@ fn bad_inputs_are_named_and_leave_no_csv() {
 
     let d = data.as_os_str();
     for (args, needle) in [
-        (vec![flag("--per-window"), flag("0")], "--per-window = 0"),
+        (
+            vec![flag("--per-window"), flag("0")],
+            "invalid value '0' for '--per-window",
+        ),
         (
             vec![flag("--per-window"), flag("NaN")],
-            "--per-window = NaN",
+            "invalid value 'NaN' for '--per-window",
         ),
         (
             vec![flag("--per-window"), flag("5")],
@@ -272,10 +275,13 @@ fn bad_inputs_are_named_and_leave_no_csv() {
         ),
         (
             vec![flag("--per-window"), flag("0.5"), flag("--hop=-1")],
-            "--hop = -1",
+            "invalid value '-1' for '--hop",
         ),
         (vec![flag("--hop"), flag("0.5")], "--per-window"),
-        (vec![flag("--jobs"), flag("0")], "--jobs = 0"),
+        (
+            vec![flag("--jobs"), flag("0")],
+            "invalid value '0' for '--jobs",
+        ),
         (
             vec![flag("--envelope-band"), flag("500"), flag("100")],
             "--envelope-band 500 100",

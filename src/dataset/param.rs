@@ -32,9 +32,9 @@ pub enum Param {
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Dist {
     /// Uniform on [lo, hi].
-    Uniform([f64; 2]),
+    Uniform(#[serde(deserialize_with = "pair")] [f64; 2]),
     /// Log-uniform on [lo, hi], 0 < lo.
-    LogUniform([f64; 2]),
+    LogUniform(#[serde(deserialize_with = "pair")] [f64; 2]),
     /// Normal, truncated to [low, high].
     Normal(NormalSpec),
     /// One of `values`, with relative `weights` (equal if absent).
@@ -64,6 +64,14 @@ pub struct ChoiceSpec {
     /// Relative weights, one per value (≥ 0, not all 0).
     #[serde(default)]
     pub weights: Vec<f64>,
+}
+
+/// `[lo, hi]`: exactly two numbers (serde's array reader would ignore a
+/// third).
+fn pair<'de, D: Deserializer<'de>>(deserializer: D) -> Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(deserializer)?;
+    <[f64; 2]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(v.len(), &"two numbers [lo, hi]"))
 }
 
 /// A number is a fixed value, a table a distribution; a table is read as
@@ -177,7 +185,7 @@ impl Param {
                     ));
                 }
                 let p = window_probability(n.mean, n.std, n.low, n.high);
-                if !(p >= MIN_WINDOW_PROBABILITY) {
+                if p.is_nan() || p < MIN_WINDOW_PROBABILITY {
                     return Err(c.fail(
                         &format!("{path}.normal"),
                         &format!("low {} high {} (probability {p:.1e})", n.low, n.high),

@@ -81,7 +81,10 @@ impl TruncatedNormal {
     /// The value at uniform number u ∈ [0, 1) (increasing in u when the
     /// window lies above the mean or straddles it).
     pub fn draw(&self, u: f64) -> f64 {
-        let (a, b) = ((self.low - self.mean) / self.std, (self.high - self.mean) / self.std);
+        let (a, b) = (
+            (self.low - self.mean) / self.std,
+            (self.high - self.mean) / self.std,
+        );
         let x = if a >= 0.0 {
             // Upper tail: Q from Q(a) down to Q(b).
             let (qa, qb) = (tail(a), tail(b));
@@ -111,7 +114,10 @@ mod tests {
     /// The mean over a midpoint grid of u (a quadrature of the inverse
     /// CDF, so it converges to the exact mean like 1/n²).
     fn grid_mean(d: &TruncatedNormal, n: usize) -> f64 {
-        (0..n).map(|k| d.draw((k as f64 + 0.5) / n as f64)).sum::<f64>() / n as f64
+        (0..n)
+            .map(|k| d.draw((k as f64 + 0.5) / n as f64))
+            .sum::<f64>()
+            / n as f64
     }
 
     #[test]
@@ -126,7 +132,13 @@ mod tests {
     fn draws_have_the_truncated_mean_in_every_position_of_the_window() {
         // Straddling, above and below the mean, and a window 5σ out whose
         // probability (2.9e-7) redrawing needed 3.5 million draws for.
-        for (a, b) in [(-1.0, 2.0), (0.5, 1.5), (-3.0, -2.0), (5.0, 6.0), (5.0, 5.001)] {
+        for (a, b) in [
+            (-1.0, 2.0),
+            (0.5, 1.5),
+            (-3.0, -2.0),
+            (5.0, 6.0),
+            (5.0, 5.001),
+        ] {
             let d = TruncatedNormal::new(0.0, 1.0, a, b);
             let mean = grid_mean(&d, 20_000);
             // Midpoint quadrature error ~ (b − a)/n² ≪ 1e-8.

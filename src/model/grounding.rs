@@ -2,8 +2,8 @@
 //!
 //! Beams resist bending, so the only motions that strain no element are
 //! the rigid-body motions of each component: in each lateral plane a
-//! translation and a rotation, u_p(z) = a_p + b_p z. A support of stiffness
-//! > 0 in that plane strains unless its two ends move alike (one end is
+//! translation and a rotation, u_p(z) = a_p + b_p z. A support with a
+//! stiffness above 0 in that plane strains unless its two ends move alike (one end is
 //! fixed for a support to ground). The stiffness matrix is singular exactly
 //! when some nonzero set of (a_p, b_p) moves every support's ends alike: a
 //! structure that floats (no mounts) or a part that can pivot about a

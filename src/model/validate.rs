@@ -35,7 +35,18 @@ pub mod range {
 
 /// "a finite number in [lo, hi] (unit)".
 fn between(lo: f64, hi: f64, unit: &str) -> String {
-    format!("a finite number from {lo:e} to {hi:e} ({unit})")
+    let bound = |v: f64| {
+        if v == 0.0 {
+            "0".to_owned()
+        } else {
+            format!("{v:e}")
+        }
+    };
+    format!(
+        "a finite number from {} to {} ({unit})",
+        bound(lo),
+        bound(hi)
+    )
 }
 
 /// Checks values and resolves names and node numbers.
@@ -99,7 +110,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
                     "the model",
                     nodes.saturating_mul(super::DOF_PER_NODE as u64),
                 )
-                .map_err(|e| c.fail(&format!("{at}.elements"), &s.elements.to_string(), &e.to_string()))?;
+                .map_err(|e| {
+                    c.fail(
+                        &format!("{at}.elements"),
+                        &s.elements.to_string(),
+                        &e.to_string(),
+                    )
+                })?;
             let material_name = s.material.as_deref().unwrap_or(&comp.material);
             let material_field = match &s.material {
                 Some(_) => format!("{at}.material"),
@@ -140,7 +157,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut disks = Vec::new();
     for (i, d) in spec.disks.iter().enumerate() {
         let at = format!("disks[{i}]");
-        c.unique(&format!("{at}.name"), &d.name, &spec.disks[..i], |o| &o.name, "disk")?;
+        c.unique(
+            &format!("{at}.name"),
+            &d.name,
+            &spec.disks[..i],
+            |o| &o.name,
+            "disk",
+        )?;
         let node = c.node(&format!("{at}.node"), d.node, nodes)?;
         c.length(&format!("{at}.outer_diameter"), d.outer_diameter)?;
         c.bore(&at, d.inner_diameter, d.outer_diameter)?;
@@ -159,7 +182,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut blade_rows = Vec::new();
     for (i, b) in spec.blade_rows.iter().enumerate() {
         let at = format!("blade_rows[{i}]");
-        c.unique(&format!("{at}.name"), &b.name, &spec.blade_rows[..i], |o| &o.name, "blade row")?;
+        c.unique(
+            &format!("{at}.name"),
+            &b.name,
+            &spec.blade_rows[..i],
+            |o| &o.name,
+            "blade row",
+        )?;
         let node = c.node(&format!("{at}.node"), b.node, nodes)?;
         if b.count == 0 {
             return Err(c.fail(&format!("{at}.count"), "0", "an integer ≥ 1"));
@@ -193,7 +222,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     let mut supports = Vec::new();
     for (i, s) in spec.supports.iter().enumerate() {
         let at = format!("supports[{i}]");
-        c.unique(&format!("{at}.name"), &s.name, &spec.supports[..i], |o| &o.name, "support")?;
+        c.unique(
+            &format!("{at}.name"),
+            &s.name,
+            &spec.supports[..i],
+            |o| &o.name,
+            "support",
+        )?;
         let node = c.node(&format!("{at}.node"), s.node, nodes)?;
         let to = match s.to {
             Some(t) if t == s.node => {
@@ -217,7 +252,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
             ("damping_y", cy, range::DAMPING, "N·s/m"),
         ] {
             c.non_negative(&format!("{at}.{field}"), v, unit)?;
-            c.within(&format!("{at}.{field}"), v, 0.0, max, &between(0.0, max, unit))?;
+            c.within(
+                &format!("{at}.{field}"),
+                v,
+                0.0,
+                max,
+                &between(0.0, max, unit),
+            )?;
         }
         supports.push(Support {
             name: s.name.clone(),
@@ -248,7 +289,11 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
         DampingSpec::Modal { ratio } => {
             c.finite("damping.ratio", ratio)?;
             if !(0.0..1.0).contains(&ratio) {
-                return Err(c.fail("damping.ratio", &crate::input::number(ratio), "0 ≤ ratio < 1"));
+                return Err(c.fail(
+                    "damping.ratio",
+                    &crate::input::number(ratio),
+                    "0 ≤ ratio < 1",
+                ));
             }
         }
     }

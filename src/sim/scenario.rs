@@ -435,7 +435,8 @@ impl Scenario {
 /// output resampling filter cannot serve, before anything is simulated.
 fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
     let plan = super::StepPlan::for_scenario(s, 0.0);
-    let limit = |e: crate::limits::LimitError| c.fail("integration", "the time grid", &e.to_string());
+    let limit =
+        |e: crate::limits::LimitError| c.fail("integration", "the time grid", &e.to_string());
     let steps = plan.steps as f64;
     MAX_STEPS
         .check_f64("the run (settle + duration at the internal step)", steps)

@@ -69,7 +69,9 @@ beta = 0.0
 /// Undamped natural frequencies (Hz), ascending.
 pub fn undamped_hz(model: &Model) -> Vec<f64> {
     let s = SystemMatrices::assemble(model);
-    UndampedModes::new(&s.mass, &s.stiffness).unwrap().frequencies_hz()
+    UndampedModes::new(&s.mass, &s.stiffness)
+        .unwrap()
+        .frequencies_hz()
 }
 
 /// Relative difference a/b − 1.
