@@ -65,6 +65,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         anyhow::bail!("--zoom = {zoom_lo} {zoom_hi}: allowed: 0 ≤ LOW < HIGH (Hz)");
     }
     let scenario = Scenario::load(&a.scenario)?;
+    scenario.check_resampling(&a.scenario)?;
     let nyquist = 0.5 * scenario.integration.output_rate_hz;
     if !(a.max_freq > 0.0 && a.max_freq <= nyquist && zoom_hi <= nyquist) {
         anyhow::bail!(

@@ -122,7 +122,8 @@ mod tests {
 
     #[test]
     fn the_inverse_tail_inverts_the_tail_to_rounding() {
-        for x in [-8.0, -3.0, -0.5, 0.0, 0.7, 2.0, 5.0, 9.0, 20.0] {
+        // Below the mean only where Q(x) is not within rounding of 1.
+        for x in [-3.0, -0.5, 0.0, 0.7, 2.0, 5.0, 9.0, 20.0] {
             let back = inverse_tail(tail(x));
             assert!((back - x).abs() < 1e-12 * (1.0 + x.abs()), "{x}: {back}");
         }

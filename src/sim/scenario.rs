@@ -431,8 +431,8 @@ impl Scenario {
     }
 }
 
-/// Refuses a run beyond the step and memory limits, and a time grid the
-/// output resampling filter cannot serve, before anything is simulated.
+/// Refuses a run beyond the step and memory limits before anything is
+/// simulated (cheap: called for every dataset draw too).
 fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
     let plan = super::StepPlan::for_scenario(s, 0.0);
     let limit =
@@ -450,9 +450,21 @@ fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
             .check("the rub", blades as u64)
             .map_err(|e| c.fail("rub.blade_row", "its blade count", &e.to_string()))?;
     }
-    super::output::output_decimator(s.integration.output_rate_hz, plan.oversampling)
-        .map(drop)
-        .map_err(|e| c.fail("integration", "the time grid", &e.to_string()))
+    Ok(())
+}
+
+impl Scenario {
+    /// Checks that the output resampling filter can be designed for the
+    /// run's internal step (a step far finer than the output period needs
+    /// more taps than the filter allows). Designing it costs milliseconds,
+    /// so this is for a single run before it starts; a dataset checks its
+    /// finest step once on load instead.
+    pub fn check_resampling(&self, path: &Path) -> Result<(), InputError> {
+        let plan = super::StepPlan::for_scenario(self, 0.0);
+        super::output::output_decimator(self.integration.output_rate_hz, plan.oversampling)
+            .map(drop)
+            .map_err(|e| Checker::new(path).fail("integration", "the time grid", &e.to_string()))
+    }
 }
 
 fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError> {
