@@ -41,9 +41,11 @@ pub const MAX_STEPS: Limit = Limit {
     unit: "integration steps",
 };
 
-/// Samples one run holds at the internal rate: integration steps times
-/// (probes + 2 rub-force components), 8 bytes each (2e8: 1.6 GB). A dataset run
-/// has two probes per radial sensor, one per x or y sensor.
+/// Samples one run holds: integration steps times (probes + 2 rub-force
+/// components) at the internal rate, 8 bytes each (2e8: 1.6 GB); for a
+/// dataset recording also a measured and a truth series per sensor at the
+/// output rate. A dataset run has two probes per radial sensor, one per x
+/// or y sensor.
 pub const MAX_RUN_SAMPLES: Limit = Limit {
     env: "RUBSIM_MAX_RUN_SAMPLES",
     default: 200_000_000,

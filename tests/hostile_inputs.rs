@@ -606,6 +606,13 @@ fn build() -> Corpus {
     mkfifo(&fifo_in);
     let args = os(&[&"inspect", &fifo_in]);
     c.case("inspect_a_fifo", args, 1, &["fifo_in.mcap", "a FIFO"]);
+    let args = os(&[&"features", &fifo_in, &"--out", &c.out("fifo_features.csv")]);
+    c.case(
+        "features_of_a_fifo",
+        args,
+        1,
+        &["fifo_in.mcap: is a FIFO", allowed],
+    );
     let summary_start = u64::from_le_bytes(bytes[bytes.len() - 37 + 9..][..8].try_into().unwrap());
     let library = bytes.windows(7).position(|w| w == b"rubsim/").unwrap();
     for (name, at, expect) in [

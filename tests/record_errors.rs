@@ -118,3 +118,82 @@ fn a_corrupted_chunk_is_an_error_naming_the_file() {
         assert!(text.contains("CRC") || text.contains("ecompress"), "{text}");
     }
 }
+
+/// `good` rewritten record by record with every channel's metadata passed
+/// through `edit` (valid MCAP, CRCs recomputed).
+fn rewritten(
+    good: &[u8],
+    edit: impl Fn(&str, &mut std::collections::BTreeMap<String, String>),
+) -> Vec<u8> {
+    let summary = mcap::Summary::read(good).unwrap().unwrap();
+    let mut out = mcap::WriteOptions::new()
+        .create(std::io::Cursor::new(Vec::new()))
+        .unwrap();
+    let mut ids = std::collections::HashMap::new();
+    for message in mcap::MessageStream::new(good).unwrap() {
+        let message = message.unwrap();
+        let channel = &message.channel;
+        let id = *ids.entry(channel.id).or_insert_with(|| {
+            let schema = channel.schema.as_ref().unwrap();
+            let schema_id = out
+                .add_schema(&schema.name, &schema.encoding, &schema.data)
+                .unwrap();
+            let mut metadata = channel.metadata.clone();
+            edit(&channel.topic, &mut metadata);
+            out.add_channel(
+                schema_id,
+                &channel.topic,
+                &channel.message_encoding,
+                &metadata,
+            )
+            .unwrap()
+        });
+        let header = mcap::records::MessageHeader {
+            channel_id: id,
+            sequence: message.sequence,
+            log_time: message.log_time,
+            publish_time: message.publish_time,
+        };
+        out.write_to_known_channel(&header, &message.data).unwrap();
+    }
+    for index in &summary.metadata_indexes {
+        out.write_metadata(&mcap::read::metadata(good, index).unwrap())
+            .unwrap();
+    }
+    for index in &summary.attachment_indexes {
+        out.attach(&mcap::read::attachment(good, index).unwrap())
+            .unwrap();
+    }
+    out.finish().unwrap();
+    out.into_inner().into_inner()
+}
+
+/// A channel count in the metadata is checked against the file before any
+/// memory is reserved for it: 10¹² samples declared in a small file is an
+/// error naming the channel, not an allocation failure; the unedited
+/// rewrite reads back (so the refusal is the count's).
+#[test]
+fn a_count_larger_than_the_file_is_refused_before_allocating() {
+    let dir = scratch_dir("record_lying_count");
+    let good = dir.join("good.mcap");
+    record::write(&good, &synthetic(2)).unwrap();
+    let bytes = fs::read(&good).unwrap();
+    let same = dir.join("same.mcap");
+    fs::write(&same, rewritten(&bytes, |_, _| {})).unwrap();
+    assert_eq!(record::read(&same).unwrap(), record::read(&good).unwrap());
+    let lying = dir.join("lying.mcap");
+    let edited = rewritten(&bytes, |topic, metadata| {
+        if topic.starts_with("/accel/") {
+            metadata.insert("count".into(), "1000000000000".into());
+        }
+    });
+    fs::write(&lying, edited).unwrap();
+    let err = record::read(&lying).unwrap_err().to_string();
+    println!("{err}");
+    assert!(
+        err.contains("lying.mcap")
+            && err.contains("/accel/")
+            && err.contains("count = 1000000000000 in its metadata, more than the"),
+        "{err}"
+    );
+}

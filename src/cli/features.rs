@@ -107,7 +107,14 @@ pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
         return Ok(vec![input.to_path_buf()]);
     }
     if !input.is_dir() {
-        bail!("{}: no such file or folder", input.display());
+        match std::fs::metadata(input) {
+            Ok(meta) => bail!(
+                "{}: is {}; allowed: a recording (.mcap) or a folder of them",
+                input.display(),
+                crate::bounded_read::kind_of(meta.file_type())
+            ),
+            Err(_) => bail!("{}: no such file or folder", input.display()),
+        }
     }
     let mut files = Vec::new();
     for entry in std::fs::read_dir(input).with_context(|| format!("{}", input.display()))? {

@@ -125,8 +125,9 @@ pub fn to_jsonl(rows: &[Row]) -> anyhow::Result<String> {
 /// Reads `dir/manifest.jsonl`.
 pub fn read(dir: &Path) -> anyhow::Result<Vec<Row>> {
     let path = dir.join(MANIFEST);
-    let text = std::fs::read_to_string(&path)
+    let bytes = crate::bounded_read::read_whole(&path, &crate::limits::MAX_READ_BYTES)
         .with_context(|| format!("{}: cannot read the manifest", path.display()))?;
+    let text = String::from_utf8_lossy(&bytes);
     text.lines()
         .enumerate()
         .map(|(k, line)| {

@@ -62,11 +62,12 @@ pub(super) fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), I
     MAX_STEPS
         .check_f64("the run at the fastest speed and narrowest dent", steps)
         .map_err(limit("integration.steps_per_dent", grid))?;
+    // Probes and rub force at the internal rate, then a measured and a
+    // truth series per sensor at the output rate.
+    let samples = steps * (probe_count(f) + 2) as f64
+        + 2.0 * f.sensors.len() as f64 * (g.duration * fs).round();
     MAX_RUN_SAMPLES
-        .check_f64(
-            "the run's outputs at the internal rate",
-            steps * (probe_count(f) + 2) as f64,
-        )
+        .check_f64("the run's outputs at the internal rate", samples)
         .map_err(limit("sensors", grid))?;
     let k = oversampling as usize;
     output_decimator(fs, k).map_err(|e| c.fail("integration", grid, &e.to_string()))?;
