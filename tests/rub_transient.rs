@@ -326,7 +326,7 @@ fn halving_the_step_and_the_full_basis_leave_the_rub_response() {
     short.integration.settle = 0.5;
     short.integration.duration = 1.0;
     let system = SystemMatrices::assemble(&short.model);
-    let full = simulate_in(&short, &ReducedSystem::new(&system, Basis::Full)).unwrap();
+    let full = simulate_in(&short, &ReducedSystem::new(&system, Basis::Full).unwrap()).unwrap();
     let ((af, rf), (ar, rr)) = (measure(&full), measure(&run(&short)));
     println!(
         "full order ({} modes): 240 Hz {af:.5}, RMS {rf:.4}; default ({} modes): {ar:.5} ({:+.3} %), {rr:.4} ({:+.3} %)",
@@ -414,7 +414,7 @@ fn the_closed_form_linear_response_equals_newmark_integration() {
             phase: 1.1,
         }),
     });
-    let reduced = rubsim::sim::default_basis(&s);
+    let reduced = rubsim::sim::default_basis(&s).unwrap();
     let closed = rubsim::sim::run_reduced(&s, &reduced, 0.0, false).unwrap();
     let plan = closed.plan;
     let (r, dt) = (reduced.size(), plan.time_step);

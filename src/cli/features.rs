@@ -23,22 +23,27 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// One row per window of this length (s) instead of per record.
-    #[arg(long, value_name = "LEN_S")]
+    #[arg(long, value_name = "LEN_S", value_parser = super::values::seconds)]
     per_window: Option<f64>,
     /// Window hop (s); default: the window length (no overlap).
-    #[arg(long, value_name = "HOP_S", requires = "per_window")]
+    #[arg(long, value_name = "HOP_S", requires = "per_window",
+          value_parser = super::values::seconds)]
     hop: Option<f64>,
     /// Envelope band-pass (Hz) instead of the fast kurtogram's choice (the
     /// kurtogram columns are then left out).
-    #[arg(long, num_args = 2, value_names = ["LOW_HZ", "HIGH_HZ"])]
+    #[arg(long, num_args = 2, value_names = ["LOW_HZ", "HIGH_HZ"],
+          value_parser = super::values::frequency_hz)]
     envelope_band: Option<Vec<f64>>,
     /// Worker threads; default: one per core.
-    #[arg(long)]
+    #[arg(long, value_parser = super::values::jobs)]
     jobs: Option<usize>,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
-    let windowing = windowing(a.per_window, a.hop)?;
+    let windowing = a.per_window.map(|length_s| Windowing {
+        length_s,
+        hop_s: a.hop.unwrap_or(length_s),
+    });
     let settings = Settings {
         envelope_band: a.envelope_band.as_deref().map(envelope_band).transpose()?,
         ..Settings::for_recordings()
@@ -47,7 +52,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     let files = inputs(&a.input)?;
     let table = match a.jobs {
         None => table(&files, windowing, &settings)?,
-        Some(0) => bail!("--jobs = 0: allowed: an integer ≥ 1"),
         Some(j) => rayon::ThreadPoolBuilder::new()
             .num_threads(j)
             .build()?
@@ -63,26 +67,13 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     ))
 }
 
-fn windowing(length: Option<f64>, hop: Option<f64>) -> anyhow::Result<Option<Windowing>> {
-    let Some(length_s) = length else {
-        return Ok(None);
-    };
-    let hop_s = hop.unwrap_or(length_s);
-    for (flag, v) in [("--per-window", length_s), ("--hop", hop_s)] {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("{flag} = {v}: allowed: a finite time > 0 (s)");
-        }
-    }
-    Ok(Some(Windowing { length_s, hop_s }))
-}
-
 /// The band of `--envelope-band LOW HIGH`; the Nyquist limit is checked
 /// per channel by the extractor.
 fn envelope_band(edges: &[f64]) -> anyhow::Result<FrequencyBand> {
     let &[low_hz, high_hz] = edges else {
         bail!("--envelope-band takes two frequencies (Hz)");
     };
-    if !(low_hz.is_finite() && high_hz.is_finite() && low_hz >= 0.0 && high_hz > low_hz) {
+    if high_hz <= low_hz {
         bail!("--envelope-band {low_hz} {high_hz}: allowed: 0 ≤ LOW < HIGH, finite (Hz)");
     }
     Ok(FrequencyBand { low_hz, high_hz })
@@ -105,6 +96,8 @@ fn check_out(out: &Path) -> anyhow::Result<()> {
             dir.display()
         );
     }
+    crate::atomic::check_target(out)?;
+    crate::atomic::check_target(&out.with_extension("columns.json"))?;
     Ok(())
 }
 
@@ -115,7 +108,14 @@ pub(super) fn inputs(input: &Path) -> anyhow::Result<Vec<PathBuf>> {
         return Ok(vec![input.to_path_buf()]);
     }
     if !input.is_dir() {
-        bail!("{}: no such file or folder", input.display());
+        match std::fs::metadata(input) {
+            Ok(meta) => bail!(
+                "{}: is {}; allowed: a recording (.mcap) or a folder of them",
+                input.display(),
+                crate::bounded_read::kind_of(meta.file_type())
+            ),
+            Err(_) => bail!("{}: no such file or folder", input.display()),
+        }
     }
     let mut files = Vec::new();
     for entry in std::fs::read_dir(input).with_context(|| format!("{}", input.display()))? {
@@ -177,10 +177,10 @@ fn write_file(
     path: &Path,
     body: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> anyhow::Result<()> {
-    crate::atomic::write_with(path, |tmp| {
-        let mut w = BufWriter::new(File::create(tmp)?);
+    crate::atomic::write_file(path, |file| {
+        let mut w = BufWriter::new(file);
         body(&mut w).and_then(|()| w.flush())?;
-        Ok(())
+        Ok::<_, anyhow::Error>(w.into_inner()?)
     })
     .with_context(|| format!("{}: cannot write", path.display()))
 }

@@ -32,10 +32,10 @@ pub struct InspectArgs {
     /// Recording (.mcap).
     file: PathBuf,
     /// Spectral lines listed per accelerometer.
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, value_parser = super::values::listed)]
     peaks: usize,
     /// Upper end of the peak search (Hz).
-    #[arg(long, default_value_t = 1200.0)]
+    #[arg(long, default_value_t = 1200.0, value_parser = super::values::positive_frequency_hz)]
     max_freq: f64,
 }
 
@@ -55,8 +55,10 @@ pub fn record(a: RecordArgs) -> anyhow::Result<()> {
     let layout = if a.with_truth {
         Layout::WithTruth
     } else {
+        crate::atomic::check_target(&crate::record::truth_path(&a.out))?;
         Layout::Split
     };
+    crate::atomic::check_target(&a.out)?;
     let rec = record_to(&scenario, a.index, &a.out, layout)?;
     emit(&format!(
         "{}: index {} class {} severity {} ({} contact events); wrote {}\n",

@@ -1,7 +1,7 @@
 //! `rubsim simulate`: one scenario → plots and a JSON summary of the
 //! spectral peaks, in an output folder.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::Serialize;
 
@@ -21,15 +21,19 @@ pub struct Args {
     #[arg(long)]
     out: PathBuf,
     /// Upper end of the full spectrum plot and of the peak search (Hz).
-    #[arg(long, default_value_t = 1200.0)]
+    #[arg(long, default_value_t = 1200.0, value_parser = super::values::positive_frequency_hz)]
     max_freq: f64,
     /// Zoom range of the spectrum plot (Hz), e.g. `--zoom 200 280`.
-    #[arg(long, num_args = 2, default_values_t = [200.0, 280.0])]
+    #[arg(long, num_args = 2, default_values_t = [200.0, 280.0],
+          value_parser = super::values::frequency_hz)]
     zoom: Vec<f64>,
     /// Spectral lines listed per channel.
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = super::values::listed)]
     peaks: usize,
 }
+
+/// The files written into the output folder.
+const OUTPUT_FILES: [&str; 4] = ["summary.json", "spectrum.png", "waveform.png", "orbit.png"];
 
 #[derive(Serialize)]
 struct ChannelPeaks {
@@ -61,12 +65,22 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         anyhow::bail!("--zoom = {zoom_lo} {zoom_hi}: allowed: 0 ≤ LOW < HIGH (Hz)");
     }
     let scenario = Scenario::load(&a.scenario)?;
+    scenario.check_resampling(&a.scenario)?;
     let nyquist = 0.5 * scenario.integration.output_rate_hz;
     if !(a.max_freq > 0.0 && a.max_freq <= nyquist && zoom_hi <= nyquist) {
         anyhow::bail!(
             "--max-freq = {}, --zoom high = {zoom_hi}: allowed: > 0 and ≤ the output Nyquist frequency {nyquist} Hz",
             a.max_freq
         );
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        anyhow::bail!(
+            "--out {}: exists and is not a directory; allowed: a new or existing directory",
+            a.out.display()
+        );
+    }
+    for name in OUTPUT_FILES {
+        crate::atomic::check_target(&a.out.join(name))?;
     }
     let response = simulate(&scenario)?;
     std::fs::create_dir_all(&a.out)
@@ -120,7 +134,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         &out("summary.json"),
         serde_json::to_string_pretty(&summary)?.as_bytes(),
     )?;
-    plot(
+    save(
         &out("spectrum.png"),
         &SpectrumFigure {
             title: format!("{}: acceleration spectra", response.scenario),
@@ -130,9 +144,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             zoom: (zoom_lo, zoom_hi),
         },
     )?;
-    plot(&out("waveform.png"), &waveform(&response, 0.2))?;
+    save(&out("waveform.png"), &waveform(&response, 0.2))?;
     if let Some(orbit) = orbit(&response) {
-        plot(&out("orbit.png"), &orbit)?;
+        save(&out("orbit.png"), &orbit)?;
     }
     emit(&format!(
         "{}: {} contact events, peak contact force {:.1} N; wrote {}\n",
@@ -141,10 +155,6 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         summary.peak_contact_force_n,
         a.out.display()
     ))
-}
-
-fn plot(path: &Path, figure: &impl crate::plot::Figure) -> anyhow::Result<()> {
-    atomic::write_with(path, |tmp| save(tmp, figure))
 }
 
 /// The acceleration channels over the first `seconds` of the recording.

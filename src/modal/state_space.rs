@@ -41,7 +41,7 @@ impl ComplexModes {
     /// use rubsim::modal::{Basis, ComplexModes, ReducedSystem};
     /// let model = rubsim::model::Model::from_toml(
     ///     rubsim::cli::DEFAULT_MODEL, std::path::Path::new("drbc.toml")).unwrap();
-    /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(2000.0));
+    /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(2000.0)).unwrap();
     /// let modes = ComplexModes::new(&reduced, 251.3, 1.6).unwrap();
     /// assert_eq!(modes.eigenvalues().len(), 2 * reduced.size());
     /// // Every mode of a damped structure decays.

@@ -13,7 +13,6 @@ use std::path::Path;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{Attachment, Compression, McapError, McapResult, Writer};
 
-use super::atomic::write_atomically;
 use super::interleave::merge;
 use super::layout::{
     self, Content, FORMAT_RECORD, LABEL_RECORD, PARAMETERS_RECORD, RECORDING_RECORD, truth_path,
@@ -22,6 +21,7 @@ use super::schema::{MESSAGE_ENCODING, SCHEMA_ENCODING, descriptor_set};
 use super::streams::streams;
 use super::validate::validate;
 use super::{RecordError, Recording};
+use crate::atomic::write_file as write_atomically;
 
 /// Layout choices; the defaults are the documented layout.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,7 +76,7 @@ fn write_content(
         encode(file, rec, opts, content).map_err(|source| RecordError::Mcap {
             path: path.to_owned(),
             action: "write",
-            source,
+            error: source,
         })
     })
 }

@@ -46,7 +46,8 @@ pub enum SimError {
     /// The resampling filter could not be built for the output rate.
     #[error("resampling to the output rate: {0}")]
     Resampling(String),
-    /// A modal decomposition the linear response needs failed.
+    /// A modal decomposition the run needs failed (the basis, or the
+    /// linear response), named with the scenario and model.
     #[error("{0}")]
     Modal(String),
     /// The implicit contact solve failed.
@@ -76,14 +77,14 @@ pub fn basis_cutoff_hz(s: &Scenario) -> f64 {
 /// Runs a scenario at the internal rate; `pad` (s) is kept before and
 /// after the recording for the resampling filter.
 pub fn run_raw(s: &Scenario, pad: f64, track_energy: bool) -> Result<RawOutput, SimError> {
-    run_reduced(s, &default_basis(s), pad, track_energy)
+    run_reduced(s, &default_basis(s)?, pad, track_energy)
 }
 
 /// The default simulation basis: undamped modes up to [`basis_cutoff_hz`],
 /// plus attachment modes at the x and y DOF of every node a force acts on
 /// (rub, unbalance, tones, background), so the static compliance where
 /// forces act is exact.
-pub fn default_basis(s: &Scenario) -> ReducedSystem {
+pub fn default_basis(s: &Scenario) -> Result<ReducedSystem, SimError> {
     let system = SystemMatrices::assemble(&s.model);
     let nodes = (s.rub.iter())
         .flat_map(|r| [r.rotor_node, r.casing_node])
@@ -95,7 +96,14 @@ pub fn default_basis(s: &Scenario) -> ReducedSystem {
         .collect();
     dofs.sort_unstable();
     dofs.dedup();
-    ReducedSystem::with_attachments(&system, Basis::Cutoff(basis_cutoff_hz(s)), &dofs)
+    ReducedSystem::with_attachments(&system, Basis::Cutoff(basis_cutoff_hz(s)), &dofs).map_err(
+        |e| {
+            SimError::Modal(format!(
+                "scenario {}: model {}: modal analysis failed: {e}",
+                s.name, s.model.name
+            ))
+        },
+    )
 }
 
 /// Runs a scenario in a given reduced basis (e.g. the full one, to check
