@@ -33,12 +33,21 @@ fn fig17_scenario(dir: &Path, friction: &str, overrides: &[(&str, &str)]) -> Pat
                     "disk3"
                 };
             }
+            // The paper's dent, not an incursion target.
+            let key = if key == "incursion_m" {
+                "dent_depth_ratio"
+            } else {
+                key
+            };
             if let Some((_, v)) = overrides.iter().find(|(k, _)| *k == key) {
                 return format!("{key} = {v}");
             }
             let value = match key {
                 "healthy" => "0.0",
                 "speed_variation" | "ratio_variation" => "0.0",
+                "blade_tip_offset_m" => "0.0",
+                "none" => "1.0",
+                "ramp" | "pulse" => "0.0",
                 "rub_multi_point" => "0.0",
                 "speed_rpm" => "2400.0",
                 "ratio" => "1.6",

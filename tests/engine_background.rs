@@ -95,8 +95,8 @@ fn drawn_forces_have_the_configured_psd() {
             worst = worst.max((db(estimate) - db(configured)).abs());
         }
         println!(
-            "direction {}: RMS {rms:.2} N (configured 50 N), worst sixth-octave band {worst:.3} dB",
-            input.direction
+            "DOF {}: RMS {rms:.2} N (configured 50 N), worst sixth-octave band {worst:.3} dB",
+            input.dof
         );
         // The RMS over 16 s of a 10 kHz band scatters by ≈ 1/√(2·16·1e4) ≪ 2 %.
         assert!((rms / 50.0 - 1.0).abs() < 0.02);

@@ -54,6 +54,11 @@ fn scenario_text(class: &str) -> String {
     ] {
         set(&mut t, "rub", key, v.into());
     }
+    // The paper's dent and blades: no incursion target, tip offsets or
+    // clearance closure.
+    for key in ["incursion_m", "blade_tip_offset_m", "closure"] {
+        t["rub"].as_table_mut().unwrap().remove(key);
+    }
     // The paper's unbalance (e1 = 0.2 mm, e2 = 0.3 mm, phases 0).
     for (u, e) in t["unbalance"]
         .as_array_mut()

@@ -177,9 +177,10 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
                 "dent_half_width_deg = 5.0",
             ),
             (
-                "dent_depth_ratio = { uniform = [1.05, 1.35] }",
+                "incursion_m = { log_uniform = [5.0e-6, 1.5e-3] }",
                 "dent_depth_ratio = 1.3333333",
             ),
+            ("none = 0.55", "none = 1.0"),
             (WEIGHTS, &weights),
         ],
     );

@@ -448,10 +448,11 @@ fn the_closed_form_linear_response_equals_newmark_integration() {
         DVector::from_fn(r, |j, _| {
             forces
                 .iter()
-                .map(|p| {
+                .flat_map(|p| {
                     let e = Complex::from_polar(1.0, p.omega * t);
-                    let dof = DOF_PER_NODE * p.node;
-                    (p.x * e).re * phi[(dof, j)] + (p.y * e).re * phi[(dof + 1, j)]
+                    p.forces
+                        .iter()
+                        .map(move |(dof, f)| (f * e).re * phi[(*dof, j)])
                 })
                 .sum()
         })

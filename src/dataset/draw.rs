@@ -71,6 +71,9 @@ pub struct Draw {
     pub tach_seeds: [u64; 2],
     /// The sensor chains, with drawn noise densities applied.
     pub chains: Vec<crate::sensor::SensorSpec>,
+    /// Target incursion of each dent (m) when the scenario draws
+    /// `rub.incursion_m`: the recorder sets the dents' depths to reach it.
+    pub incursion_targets: Vec<f64>,
 }
 
 /// Value of a parameter that does not apply to a recording's class (e.g.
@@ -139,14 +142,16 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         &mut params,
     );
     let class = draw_class(f, index);
-    let rub = match class {
-        Class::Healthy => None,
+    let offsets = tip_offsets(d, build, &mut params);
+    let (rub, incursion_targets) = match class {
+        Class::Healthy => (None, Vec::new()),
         Class::RubSinglePoint | Class::RubMultiPoint => {
             let mut fault = match fault_draw {
                 0 => rng(f.seed, Stream::Fault, index),
                 k => rng(f.seed, Stream::FaultRedraw(k), index),
             };
-            Some(draw_rub(&f.rub, class, &mut fault, &mut params))
+            let (spec, targets) = draw_rub(&f.rub, class, offsets, &mut fault, &mut params);
+            (Some(spec), targets)
         }
     };
     for key in fault_keys(f) {
@@ -163,6 +168,11 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         unbalance,
         tones,
         background,
+        impacts: Vec::new(),
+        unbalance_steps: Vec::new(),
+        bearing_defects: Vec::new(),
+        loose_mounts: Vec::new(),
+        bows: Vec::new(),
         rub,
         integration: IntegrationSpec {
             steps_per_dent: g.steps_per_dent,
@@ -206,6 +216,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             .collect(),
         tach_seeds: [0, 1].map(|k| seed(f.seed, Stream::Tach(k), build)),
         chains,
+        incursion_targets,
     })
 }
 
@@ -243,13 +254,16 @@ fn sensor_chain(
     chain
 }
 
-/// The fault of a rub class, every value recorded in `params`.
+/// The fault of a rub class, every value recorded in `params`, with the
+/// build's blade tip offsets; the dents' incursion targets when the
+/// scenario draws them (their depths are set by the recorder).
 fn draw_rub(
     r: &RubDraw,
     class: Class,
+    tip_offsets: Vec<f64>,
     fault: &mut StdRng,
     params: &mut BTreeMap<String, String>,
-) -> RubSpec {
+) -> (RubSpec, Vec<f64>) {
     let mut put = |k: &str, v: f64| {
         params.insert(k.to_string(), format!("{v}"));
         v
@@ -262,25 +276,43 @@ fn draw_rub(
     let stiffness = put("rub.stiffness_n_per_m1.5", r.stiffness.draw(fault));
     let restitution = put("rub.restitution", r.restitution.draw(fault));
     let friction = put("rub.friction", r.friction.draw(fault));
+    let mut targets = Vec::new();
     let dents = (0..count)
-        .map(|k| DentSpec {
-            centre_deg: put(
+        .map(|k| {
+            let centre_deg = put(
                 &format!("rub.dent{k}.centre_deg"),
                 r.dent_centre_deg.draw(fault),
-            ),
-            half_width_deg: put(
+            );
+            let half_width_deg = put(
                 &format!("rub.dent{k}.half_width_deg"),
                 r.dent_half_width_deg.draw(fault),
-            ),
-            depth: clearance
-                * put(
-                    &format!("rub.dent{k}.depth_ratio"),
-                    r.dent_depth_ratio.draw(fault),
-                ),
-            profile: r.dent_profile,
+            );
+            let depth = match (&r.dent_depth_ratio, &r.incursion_m) {
+                (Some(ratio), _) => {
+                    clearance * put(&format!("rub.dent{k}.depth_ratio"), ratio.draw(fault))
+                }
+                (None, Some(incursion)) => {
+                    targets.push(put(
+                        &format!("rub.dent{k}.incursion_m"),
+                        incursion.draw(fault),
+                    ));
+                    clearance // until the recorder sets it
+                }
+                (None, None) => unreachable!("checked: one of the two"),
+            };
+            DentSpec {
+                centre_deg,
+                half_width_deg,
+                depth,
+                profile: r.dent_profile,
+            }
         })
         .collect();
-    RubSpec {
+    let closure = r
+        .closure
+        .as_ref()
+        .map_or_else(Vec::new, |k| draw_closure(k, fault, &mut put));
+    let spec = RubSpec {
         blade_row: r.blade_row.clone(),
         casing_node: r.casing_node,
         clearance,
@@ -289,8 +321,42 @@ fn draw_rub(
         friction,
         min_impact_velocity: 0.01,
         dents,
-        tip_offsets: Vec::new(),
-        closure: Vec::new(),
+        tip_offsets,
+        closure,
+    };
+    (spec, targets)
+}
+
+/// A clearance closure event: none (kind 0), a ramp (1) or a pulse (2);
+/// its points as `rub.closure`.
+fn draw_closure(
+    k: &super::scenario::ClosureDraw,
+    fault: &mut StdRng,
+    put: &mut impl FnMut(&str, f64) -> f64,
+) -> Vec<[f64; 2]> {
+    let u = rand::RngExt::random::<f64>(fault) * (k.none + k.ramp + k.pulse);
+    let kind = if u < k.none {
+        0.0
+    } else if u < k.none + k.ramp {
+        1.0
+    } else {
+        2.0
+    };
+    put("rub.closure.kind", kind);
+    if kind == 0.0 {
+        return Vec::new();
+    }
+    let start = put("rub.closure.start_s", k.start_s.draw(fault));
+    let duration = put("rub.closure.duration_s", k.duration_s.draw(fault));
+    let depth = put("rub.closure.depth_m", k.depth_m.draw(fault));
+    if kind == 1.0 {
+        vec![[start, 0.0], [start + duration, depth]]
+    } else {
+        vec![
+            [start, 0.0],
+            [start + 0.5 * duration, depth],
+            [start + duration, 0.0],
+        ]
     }
 }
 
@@ -310,12 +376,39 @@ fn fault_keys(f: &super::scenario::DatasetFile) -> Vec<String> {
     ]
     .map(String::from)
     .into();
+    let per_dent: &[&str] = if f.rub.incursion_m.is_some() {
+        &["centre_deg", "half_width_deg", "incursion_m", "depth_m"]
+    } else {
+        &["centre_deg", "half_width_deg", "depth_ratio"]
+    };
     for k in 0..dents {
-        for what in ["centre_deg", "half_width_deg", "depth_ratio"] {
+        for what in per_dent {
             keys.push(format!("rub.dent{k}.{what}"));
         }
     }
+    if f.rub.closure.is_some() {
+        for what in ["kind", "start_s", "duration_s", "depth_m"] {
+            keys.push(format!("rub.closure.{what}"));
+        }
+    }
     keys
+}
+
+/// The build's blade tip offsets (m), one per blade, recorded as
+/// `rotor.blade<k>.tip_offset_m` (k from 1): the blades are there in
+/// every class. Empty without `rub.blade_tip_offset_m`.
+fn tip_offsets(d: &DatasetScenario, build: u64, params: &mut BTreeMap<String, String>) -> Vec<f64> {
+    let Some(p) = &d.file.rub.blade_tip_offset_m else {
+        return Vec::new();
+    };
+    let mut r = rng(d.file.seed, Stream::Blades, build);
+    (1..=blade_count(d))
+        .map(|k| {
+            let v = p.draw(&mut r);
+            params.insert(format!("rotor.blade{k}.tip_offset_m"), format!("{v}"));
+            v
+        })
+        .collect()
 }
 
 fn draw_class(f: &super::scenario::DatasetFile, index: u64) -> Class {

@@ -54,16 +54,30 @@ pub struct Row {
     pub truth: Option<FileEntry>,
     /// Health class (`healthy`, `rub_single_point`, `rub_multi_point`).
     pub class: String,
-    /// Ordinal severity 0–4 from the peak contact force.
+    /// Ordinal severity 0–4 (`dataset::Severity`): 0 no contact, 1
+    /// incipient, 2 light, 3 moderate, 4 severe.
     pub severity_grade: u8,
+    /// Deepest blade-tip penetration (µm).
+    pub incursion_depth_um: f64,
     /// Peak blade-casing contact force (N).
     pub peak_contact_force_n: f64,
     /// Peak penetration (m).
     pub peak_penetration_m: f64,
+    /// Distinct blades that touched.
+    pub blades_touched: u64,
     /// Fraction of samples in contact.
     pub contact_duty_fraction: f64,
+    /// Fraction of whole inner-spool revolutions with contact.
+    pub revolution_fraction: f64,
+    /// Casing arc touched (degrees).
+    pub contact_arc_deg: f64,
     /// Contact events per inner-spool revolution.
     pub impacts_per_revolution: f64,
+    /// When the longest blade's static interference turns positive (s);
+    /// null if it never does in the recording.
+    pub onset_time_s: Option<f64>,
+    /// First contact (s); null without contact.
+    pub first_contact_s: Option<f64>,
     /// Which fault draw was kept: 0 the first, k the k-th redraw after
     /// diverging, growing, too-deep or clipping draws.
     pub fault_draw: u64,
@@ -101,6 +115,12 @@ impl Row {
                 .parse()
                 .with_context(|| format!("{path}: label `{k}` is not a number"))
         };
+        let optional = |k: &str| -> anyhow::Result<Option<f64>> {
+            Ok(match label(k)? {
+                NOT_APPLICABLE => None,
+                _ => Some(number(k)?),
+            })
+        };
         let parameters = rec
             .label
             .iter()
@@ -119,10 +139,16 @@ impl Row {
             index: label("index")?.parse()?,
             class: label("class")?.into(),
             severity_grade: label("severity_grade")?.parse()?,
+            incursion_depth_um: number("incursion_depth_um")?,
             peak_contact_force_n: number("peak_contact_force_n")?,
             peak_penetration_m: number("peak_penetration_m")?,
+            blades_touched: label("blades_touched")?.parse()?,
             contact_duty_fraction: number("contact_duty_fraction")?,
+            revolution_fraction: number("revolution_fraction")?,
+            contact_arc_deg: number("contact_arc_deg")?,
             impacts_per_revolution: number("impacts_per_revolution")?,
+            onset_time_s: optional("onset_time_s")?,
+            first_contact_s: optional("first_contact_s")?,
             fault_draw: label("fault_draw")?.parse()?,
             clipped_samples: label("clipped_samples")?.parse()?,
             seed,

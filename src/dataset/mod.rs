@@ -15,9 +15,11 @@ pub mod recorder;
 pub mod scenario;
 pub mod seeds;
 pub mod sensor_draw;
+pub mod severity;
 pub mod split;
 mod truncated_normal;
 
 pub use draw::{Class, Draw, draw, draw_attempt};
-pub use recorder::{Layout, record, record_to, severity_grade};
+pub use recorder::{Layout, record, record_to};
 pub use scenario::DatasetScenario;
+pub use severity::Severity;

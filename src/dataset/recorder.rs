@@ -6,16 +6,19 @@ use std::collections::BTreeMap;
 use std::f64::consts::TAU;
 use std::path::Path;
 
-use super::draw::{Class, Draw, blade_count, draw_attempt};
+use super::draw::{Class, Draw, NOT_APPLICABLE, blade_count, draw_attempt};
 use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation};
+use super::severity::Severity;
+use crate::modal::ReducedSystem;
 use crate::record::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
     WriteOptions,
 };
 use crate::sensor::{Acquired, acquire_seeded, tach_pulses};
+use crate::sim::linear::radial_reach;
 use crate::sim::output::output_decimator;
 use crate::sim::scenario::{Direction, Quantity};
-use crate::sim::{ContactEvent, RawOutput, SimError, run_raw};
+use crate::sim::{ContactEvent, RawOutput, SimError, default_basis, run_reduced};
 
 /// Simulated time kept before the recording for the filters to settle
 /// (s): 50 ms, far beyond the anti-alias filters' half-lengths (~1 ms).
@@ -46,7 +49,8 @@ struct Acquisition {
 
 /// Draws, simulates and assembles recording `index`. A rub draw that is no
 /// steady, valid contact — its response diverges or grows (a
-/// friction-driven self-excited vibration), a blade penetrates deeper than
+/// friction-driven self-excited vibration), no blade touches, a blade
+/// penetrates deeper than
 /// `rub.max_penetration_ratio` × D, or a channel clips more than
 /// `max_clipped_fraction` of its samples — has its fault parameters drawn
 /// again from the next redraw stream, deterministically, so the dataset
@@ -58,8 +62,10 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
     let pad_samples = (PAD_S * fs).round() as usize;
     let mut last = String::new();
     for attempt in 0..MAX_FAULT_DRAWS {
-        let dr = draw_attempt(d, index, attempt)?;
-        let raw = match run_raw(&dr.scenario, pad_samples as f64 / fs, false) {
+        let mut dr = draw_attempt(d, index, attempt)?;
+        let reduced = default_basis(&dr.scenario)?;
+        set_dent_depths(&mut dr, &reduced);
+        let raw = match run_reduced(&dr.scenario, &reduced, pad_samples as f64 / fs, false) {
             Err(e @ (SimError::SelfExcited { .. } | SimError::BlowUp { .. }))
                 if dr.class != Class::Healthy =>
             {
@@ -68,7 +74,7 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
             }
             result => result?,
         };
-        if let Some(why) = too_deep(d, &dr, &raw.events) {
+        if let Some(why) = too_deep(d, &dr, &raw.events).or_else(|| no_contact(&dr, &raw.events)) {
             last = why;
             continue;
         }
@@ -86,6 +92,38 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
         "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady, valid rub \
          response (the last: {last}); narrow the rub stiffness, friction or dent depth ranges"
     )
+}
+
+/// Sets each dent's depth A so that the longest blade reaches its drawn
+/// incursion target ε into it, counting the rotor's steady orbit towards
+/// the dent (`radial_reach`), the largest tip offset and the deepest
+/// clearance closure: A = D + ε − reach − offset − closure (≥ 0). Records
+/// A as `rub.dent<k>.depth_m`.
+fn set_dent_depths(dr: &mut Draw, reduced: &ReducedSystem) {
+    if dr.incursion_targets.is_empty() {
+        return;
+    }
+    let reach: Vec<f64> = (dr.scenario.rub.iter())
+        .flat_map(|r| r.clearance.dents.iter().map(|d| d.centre))
+        .map(|angle| radial_reach(&dr.scenario, reduced, angle))
+        .collect();
+    let Some(rub) = dr.scenario.rub.as_mut() else {
+        return;
+    };
+    let longest = rub.tip_offsets.iter().copied().fold(0.0, f64::max);
+    let closure = rub.closure.points().iter().map(|p| p.1).fold(0.0, f64::max);
+    for (k, (dent, target)) in rub
+        .clearance
+        .dents
+        .iter_mut()
+        .zip(&dr.incursion_targets)
+        .enumerate()
+    {
+        dent.depth = (rub.clearance.nominal + target - reach[k] - longest - closure).max(0.0);
+        dr.parameters
+            .insert(format!("rub.dent{k}.depth_m"), format!("{}", dent.depth));
+    }
+    rub.dent_reach = reach;
 }
 
 /// Every sensor's recorded and clean signal. The run's probes are brought
@@ -270,7 +308,7 @@ fn assemble(
         })
         .collect();
     let state = contact_state(&raw.events, fs, n);
-    let mut label = label(dr, &raw.events, &state, s.spin, duration);
+    let mut label = label(dr, &raw.events, &state);
     for (signal, clipped) in acq.accel.iter().zip(&acq.clipped) {
         label.insert(
             format!("clipped_samples.{}", signal.name),
@@ -353,6 +391,14 @@ fn too_deep(d: &DatasetScenario, dr: &Draw, events: &[ContactEvent]) -> Option<S
     })
 }
 
+/// Why a rub draw is no rub: no blade touched in the recording (the drawn
+/// incursion was too small for the orbit's actual peaks, or a closure
+/// pulse too short) — labelled a rub, it would be a healthy recording.
+fn no_contact(dr: &Draw, events: &[ContactEvent]) -> Option<String> {
+    (dr.class != Class::Healthy && events.is_empty())
+        .then(|| "no contact in the recording".to_string())
+}
+
 /// Draws, simulates and writes recording `index` to `out` in `layout`.
 pub fn record_to(
     d: &DatasetScenario,
@@ -381,46 +427,42 @@ fn contact_state(events: &[ContactEvent], fs: f64, n: usize) -> Vec<bool> {
     state
 }
 
-/// Ordinal severity from the peak contact force (N): 0 no contact,
-/// 1 < 100 N, 2 < 1 kN, 3 < 5 kN, 4 ≥ 5 kN.
-pub fn severity_grade(peak_force_n: f64) -> u8 {
-    match peak_force_n {
-        f if f <= 0.0 => 0,
-        f if f < 100.0 => 1,
-        f if f < 1000.0 => 2,
-        f if f < 5000.0 => 3,
-        _ => 4,
-    }
-}
-
-fn label(
-    dr: &Draw,
-    events: &[ContactEvent],
-    state: &[bool],
-    spin: f64,
-    duration: f64,
-) -> BTreeMap<String, String> {
-    let peak_force = events.iter().map(|e| e.peak_force_n).fold(0.0, f64::max);
-    let peak_pen = events
-        .iter()
-        .map(|e| e.peak_penetration_m)
-        .fold(0.0, f64::max);
-    let duty = state.iter().filter(|s| **s).count() as f64 / state.len().max(1) as f64;
-    let revolutions = duration * spin / TAU;
+fn label(dr: &Draw, events: &[ContactEvent], state: &[bool]) -> BTreeMap<String, String> {
+    let s = &dr.scenario;
+    let duration = s.integration.duration;
+    let rub = s.rub.as_ref();
+    let sev = Severity::of(events, state, rub, s.spin, duration);
+    let optional = |v: Option<f64>| v.map_or(NOT_APPLICABLE.to_string(), |v| format!("{v}"));
+    let onset = rub.and_then(|r| r.onset_time(0.0, duration));
     let mut l = BTreeMap::new();
     l.insert("class".into(), dr.class.name().to_string());
     l.insert("rub".into(), (dr.class != Class::Healthy).to_string());
+    l.insert("severity_grade".into(), sev.grade.to_string());
     l.insert(
-        "severity_grade".into(),
-        severity_grade(peak_force).to_string(),
+        "incursion_depth_um".into(),
+        format!("{}", 1e6 * sev.incursion_m),
     );
-    l.insert("peak_contact_force_n".into(), format!("{peak_force}"));
-    l.insert("peak_penetration_m".into(), format!("{peak_pen}"));
-    l.insert("contact_duty_fraction".into(), format!("{duty}"));
+    l.insert("peak_penetration_m".into(), format!("{}", sev.incursion_m));
+    l.insert(
+        "peak_contact_force_n".into(),
+        format!("{}", sev.peak_force_n),
+    );
+    l.insert("blades_touched".into(), sev.blades_touched.to_string());
+    l.insert(
+        "contact_duty_fraction".into(),
+        format!("{}", sev.duty_fraction),
+    );
+    l.insert(
+        "revolution_fraction".into(),
+        format!("{}", sev.revolution_fraction),
+    );
+    l.insert("contact_arc_deg".into(), format!("{}", sev.arc_deg));
     l.insert(
         "impacts_per_revolution".into(),
-        format!("{}", events.len() as f64 / revolutions),
+        format!("{}", sev.impacts_per_revolution),
     );
+    l.insert("onset_time_s".into(), optional(onset));
+    l.insert("first_contact_s".into(), optional(sev.first_contact_s));
     l.insert("index".into(), dr.index.to_string());
     l.insert("fault_draw".into(), dr.fault_draw.to_string());
     l.insert("build".into(), dr.build.to_string());

@@ -134,8 +134,23 @@ pub struct RubDraw {
     pub dent_centre_deg: Param,
     /// Dent half-width β (degrees).
     pub dent_half_width_deg: Param,
-    /// Dent depth relative to the clearance, A/D (> 1 for contact at rest).
-    pub dent_depth_ratio: Param,
+    /// Dent depth relative to the clearance, A/D (> 1 for contact at
+    /// rest); or `incursion_m`.
+    #[serde(default)]
+    pub dent_depth_ratio: Option<Param>,
+    /// Target incursion of the longest blade into each dent (m), counting
+    /// the rotor's steady orbit, the blade tip offsets and the clearance
+    /// closure: the dent depth is set to reach it (`recorder`), so the
+    /// drawn severity is the observed one. Or `dent_depth_ratio`.
+    #[serde(default)]
+    pub incursion_m: Option<Param>,
+    /// Tip offset of each blade (m; positive: longer), drawn per build for
+    /// every blade: the longest blade rubs first. Absent: none.
+    #[serde(default)]
+    pub blade_tip_offset_m: Option<Param>,
+    /// Clearance closure events of the rub classes; absent: none.
+    #[serde(default)]
+    pub closure: Option<ClosureDraw>,
     /// Number of dents of the multi-point class (rounded, ≥ 2).
     pub multi_point_dents: Param,
     /// Dent profile.
@@ -147,6 +162,27 @@ pub struct RubDraw {
     /// such a draw is drawn again (see `recorder`).
     #[serde(default = "one")]
     pub max_penetration_ratio: f64,
+}
+
+/// A clearance closure during a rub recording: none, a ramp that closes
+/// the clearance by `depth_m` over `duration_s` from `start_s` and stays
+/// (thermal growth), or a pulse that closes and reopens over `duration_s`
+/// (a manoeuvre load), with relative weights.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClosureDraw {
+    /// Weight of a constant clearance.
+    pub none: f64,
+    /// Weight of a ramp.
+    pub ramp: f64,
+    /// Weight of a pulse.
+    pub pulse: f64,
+    /// Start (s, in the recording).
+    pub start_s: Param,
+    /// Duration of the closing (ramp) or of the whole pulse (s).
+    pub duration_s: Param,
+    /// Closure depth (m).
+    pub depth_m: Param,
 }
 
 fn cosine() -> DentProfile {
@@ -366,8 +402,41 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         180.0,
         "0 < β ≤ 180 (degrees)",
     )?;
-    r.dent_depth_ratio
-        .check(&c, "rub.dent_depth_ratio", 0.0, 100.0, "0 ≤ A/D ≤ 100")?;
+    match (&r.dent_depth_ratio, &r.incursion_m) {
+        (Some(p), None) => p.check(&c, "rub.dent_depth_ratio", 0.0, 100.0, "0 ≤ A/D ≤ 100")?,
+        (None, Some(p)) => p.check(&c, "rub.incursion_m", -0.1, 0.1, "-0.1 to 0.1 (m)")?,
+        _ => {
+            return Err(c.fail(
+                "rub.dent_depth_ratio",
+                "both or neither of dent_depth_ratio and incursion_m",
+                "exactly one of dent_depth_ratio (A/D) and incursion_m (m)",
+            ));
+        }
+    }
+    if let Some(p) = &r.blade_tip_offset_m {
+        p.check(
+            &c,
+            "rub.blade_tip_offset_m",
+            -0.01,
+            0.01,
+            "-0.01 to 0.01 (m)",
+        )?;
+    }
+    if let Some(k) = &r.closure {
+        for (name, w) in [("none", k.none), ("ramp", k.ramp), ("pulse", k.pulse)] {
+            c.non_negative(&format!("rub.closure.{name}"), w, "relative weight")?;
+        }
+        if k.none + k.ramp + k.pulse <= 0.0 {
+            return Err(c.fail("rub.closure", "all weights 0", "at least one weight > 0"));
+        }
+        // A start after the recording's end is allowed: no closure in it.
+        k.start_s
+            .check(&c, "rub.closure.start_s", 0.0, 1e3, "0 to 1000 (s)")?;
+        k.duration_s
+            .check(&c, "rub.closure.duration_s", 1e-3, 1e3, "1 ms to 1000 s")?;
+        k.depth_m
+            .check(&c, "rub.closure.depth_m", 0.0, 0.01, "0 to 0.01 (m)")?;
+    }
     r.multi_point_dents
         .check(&c, "rub.multi_point_dents", 2.0, 16.0, "2 to 16 dents")?;
     c.positive("rub.max_penetration_ratio", r.max_penetration_ratio, "× D")?;

@@ -19,6 +19,8 @@ pub enum Stream {
     Background,
     /// A sensor channel of a build: its transducer, mount and noise density.
     Mounting(u64),
+    /// The blade tip offsets of a build.
+    Blades,
     /// Class of one recording.
     Class,
     /// Fault parameters of one recording.
@@ -56,6 +58,7 @@ pub fn seed(dataset_seed: u64, stream: Stream, which: u64) -> u64 {
         Stream::Operating => 5,
         Stream::Background => 6,
         Stream::Mounting(k) => 0x5000 + k,
+        Stream::Blades => 7,
     };
     mix(mix(mix(dataset_seed) ^ tag) ^ which)
 }

@@ -33,7 +33,7 @@ const KEY_COLUMNS: [(&str, &str, &str, &str); 7] = [
         "severity_grade",
         "1",
         "number",
-        "label 'severity_grade': 0 no contact, 1 < 100 N, 2 < 1 kN, 3 < 5 kN, 4 ≥ 5 kN peak force",
+        "label 'severity_grade': 0 no contact, 1 incipient, 2 light, 3 moderate, 4 severe (docs/scenarios.md)",
     ),
     (
         "window_index",

@@ -32,6 +32,11 @@ impl Closure {
         }
     }
 
+    /// The (t (s), closure (m)) points.
+    pub fn points(&self) -> &[(f64, f64)] {
+        &self.points
+    }
+
     /// Time of the last point (s): the clearance is constant after it.
     pub fn settled_from(&self) -> Option<f64> {
         self.points.last().map(|q| q.0)

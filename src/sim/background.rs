@@ -1,6 +1,8 @@
-//! Realisations of the engine background: every source's x and y forces,
-//! independent stationary Gaussian processes with the source's PSD, drawn
-//! in the frequency domain on a periodic grid of L samples at step Δt.
+//! The forces of a run that reach the structure as spectra on one periodic
+//! grid of L samples at step Δt: the engine background — every source's x
+//! and y forces, independent stationary Gaussian processes with the
+//! source's PSD, drawn in the frequency domain — and transient force
+//! histories (`sim::transient`), transformed.
 //!
 //! Bin k (frequency f_k = k / (L Δt)) gets X_k = σ_k (a + i b), a, b
 //! standard normal, σ_k² = S(f_k) L / (4 Δt), so E|X_k|² = S(f_k) L / (2 Δt)
@@ -19,69 +21,100 @@ use rand_distr::{Distribution, StandardNormal};
 use realfft::RealFftPlanner;
 
 use super::excitation::Background;
+use crate::model::DOF_PER_NODE;
 
 /// One force input: a DOF and its spectrum over [`ForceSpectra::bins`].
 #[derive(Debug, Clone)]
 pub struct ForceInput {
-    /// Node (0-based).
-    pub node: usize,
-    /// 0 for x, 1 for y.
-    pub direction: usize,
+    /// Global DOF (0-based).
+    pub dof: usize,
     /// Unnormalised DFT X_k of the force (N), k in the bins.
     pub spectrum: Vec<Complex<f64>>,
 }
 
-/// Every background force of a run on one periodic grid.
+/// Forces of a run on one periodic grid, as spectra over a range of bins.
 #[derive(Debug, Clone)]
 pub struct ForceSpectra {
     /// Grid length L (samples).
     pub len: usize,
     /// Grid step Δt (s).
     pub dt: f64,
-    /// The bins that carry force (the union of the sources' bands).
+    /// The bins that carry force.
     pub bins: Range<usize>,
-    /// Two inputs (x, y) per source, in source order.
+    /// The inputs, in the order added.
     pub inputs: Vec<ForceInput>,
 }
 
 impl ForceSpectra {
-    /// Draws the forces of `sources` on L = `len` samples at step `dt` (s).
-    pub fn draw(sources: &[Background], len: usize, dt: f64) -> ForceSpectra {
-        let band = |b: &Background| bins_of(b, len, dt);
-        let bins = sources
+    /// No force yet, over `bins` of an L = `len` grid at step `dt` (s).
+    pub fn new(len: usize, dt: f64, bins: Range<usize>) -> ForceSpectra {
+        ForceSpectra {
+            len,
+            dt,
+            bins,
+            inputs: Vec::new(),
+        }
+    }
+
+    /// The union of the sources' bands on an L-grid at step `dt` (s).
+    pub fn band(sources: &[Background], len: usize, dt: f64) -> Range<usize> {
+        sources
             .iter()
-            .map(band)
+            .map(|b| bins_of(b, len, dt))
             .filter(|r| !r.is_empty())
             .reduce(|a, b| a.start.min(b.start)..a.end.max(b.end))
-            .unwrap_or(0..0);
+            .unwrap_or(0..0)
+    }
+
+    /// The background of `sources` alone, over their band.
+    pub fn draw(sources: &[Background], len: usize, dt: f64) -> ForceSpectra {
+        let mut s = ForceSpectra::new(len, dt, Self::band(sources, len, dt));
+        s.add_background(sources);
+        s
+    }
+
+    /// Draws the x and y forces of every source (two inputs each, in
+    /// source order) within `bins`.
+    pub fn add_background(&mut self, sources: &[Background]) {
+        let (len, dt) = (self.len, self.dt);
         let df = 1.0 / (len as f64 * dt);
-        let mut inputs = Vec::with_capacity(2 * sources.len());
         for b in sources {
             let mut rng = StdRng::seed_from_u64(b.seed);
-            let own = band(b);
+            let own = bins_of(b, len, dt);
             for direction in 0..2 {
-                let mut spectrum = vec![Complex::new(0.0, 0.0); bins.len()];
+                let mut spectrum = vec![Complex::new(0.0, 0.0); self.bins.len()];
                 for k in own.clone() {
                     let sigma = (b.density(k as f64 * df) * len as f64 / (4.0 * dt)).sqrt();
                     let (re, im): (f64, f64) = (
                         StandardNormal.sample(&mut rng),
                         StandardNormal.sample(&mut rng),
                     );
-                    spectrum[k - bins.start] = Complex::new(sigma * re, sigma * im);
+                    if let Some(x) = spectrum.get_mut(k.wrapping_sub(self.bins.start)) {
+                        *x = Complex::new(sigma * re, sigma * im);
+                    }
                 }
-                inputs.push(ForceInput {
-                    node: b.node,
-                    direction,
+                self.inputs.push(ForceInput {
+                    dof: DOF_PER_NODE * b.node + direction,
                     spectrum,
                 });
             }
         }
-        ForceSpectra {
-            len,
-            dt,
-            bins,
-            inputs,
-        }
+    }
+
+    /// A force history on `dof`, `series` on the L-grid (N): its spectrum
+    /// within the bins (the rest is dropped: above them it would not reach
+    /// the recording).
+    pub fn add_series(&mut self, dof: usize, series: &[f64]) {
+        let plan = RealFftPlanner::<f64>::new().plan_fft_forward(self.len);
+        let mut input = plan.make_input_vec();
+        input[..series.len().min(self.len)].copy_from_slice(&series[..series.len().min(self.len)]);
+        let mut full = plan.make_output_vec();
+        plan.process(&mut input, &mut full)
+            .expect("buffers are sized by the plan");
+        self.inputs.push(ForceInput {
+            dof,
+            spectrum: full[self.bins.clone()].to_vec(),
+        });
     }
 
     /// Frequency of bin k (Hz).

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::psd::PsdShape;
 use crate::input::{Checker, InputError};
-use crate::model::Model;
+use crate::model::{DOF_PER_NODE, Model};
 
 /// The spool whose speed a frequency follows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
@@ -122,6 +122,128 @@ pub struct BackgroundSpec {
     pub seed: u64,
 }
 
+/// A bowed rotor: its unstressed elastic line is a half-sine of peak
+/// `amplitude` (m) at mid-length, turning with the shaft; the shaft's own
+/// stiffness then pulls on it with F = K_shaft u_bow, a 1× force
+/// distributed along the rotor (a residual bow from thermal or assembly
+/// distortion; with misalignment, the classic 1× and 2× signature).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct BowSpec {
+    /// A rotor component of the model.
+    pub component: String,
+    /// Peak bow at mid-length (m).
+    pub amplitude: f64,
+    /// Its angle at t = 0 (degrees).
+    #[serde(default)]
+    pub phase_deg: f64,
+}
+
+/// A bow, checked: its elastic force phasor (F̂ at unit speed factor), the
+/// spool's speed factor.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bow {
+    /// Component index.
+    pub component: usize,
+    /// Peak bow (m).
+    pub amplitude: f64,
+    /// Phase (rad).
+    pub phase: f64,
+    /// Ω_spool / Ω1.
+    pub speed_factor: f64,
+}
+
+impl Bow {
+    /// The bow's 1× force: Re(F̂ e^{iΩt}) on every DOF of its rotor, F̂ =
+    /// K_shaft û with û = a sin(π (z − z0)/L) e^{iφ} (x), −i times that
+    /// (y, a forward-turning bow) and the matching rotations (θb = dx/dz,
+    /// θa = −dy/dz in this model's convention).
+    pub fn phasor(&self, model: &Model, spin: f64) -> Phasor {
+        let comp = &model.components[self.component];
+        let nodes: Vec<usize> = comp.nodes().collect();
+        let (z0, z1) = (
+            model.node_z[nodes[0]],
+            model.node_z[*nodes.last().unwrap_or(&0)],
+        );
+        let length = z1 - z0;
+        let e = Complex::from_polar(self.amplitude, self.phase);
+        let shape = |n: usize| {
+            let x = std::f64::consts::PI * (model.node_z[n] - z0) / length;
+            (x.sin(), std::f64::consts::PI / length * x.cos())
+        };
+        let bow = |n: usize| -> [Complex<f64>; 4] {
+            let (s, ds) = shape(n);
+            let i = Complex::new(0.0, 1.0);
+            [e * s, -i * e * s, i * e * ds, e * ds]
+        };
+        let mut force = vec![Complex::new(0.0, 0.0); DOF_PER_NODE * model.node_count()];
+        for (k, element) in comp.elements.iter().enumerate() {
+            let ke = element.stiffness();
+            let (a, b) = (nodes[k], nodes[k + 1]);
+            let u: Vec<Complex<f64>> = bow(a).into_iter().chain(bow(b)).collect();
+            let first = DOF_PER_NODE * a;
+            for i in 0..8 {
+                force[first + i] += (0..8).map(|j| u[j] * ke[(i, j)]).sum::<Complex<f64>>();
+            }
+        }
+        Phasor {
+            omega: self.speed_factor * spin,
+            forces: force
+                .into_iter()
+                .enumerate()
+                .filter(|(_, f)| f.norm() > 0.0)
+                .collect(),
+        }
+    }
+}
+
+/// Checks the `[[bows]]` of a scenario at speed ratio κ.
+pub(crate) fn check_bows(
+    c: &Checker,
+    specs: &[BowSpec],
+    model: &Model,
+    ratio: f64,
+) -> Result<Vec<Bow>, InputError> {
+    specs
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let at = format!("bows[{i}]");
+            let rotors: Vec<&str> = (model.components.iter())
+                .filter(|c| c.spool.is_some())
+                .map(|c| c.name.as_str())
+                .collect();
+            let (component, spool) = (model.components.iter().enumerate())
+                .find_map(|(k, comp)| (comp.name == b.component).then_some((k, comp.spool)))
+                .and_then(|(k, spool)| Some((k, spool?)))
+                .ok_or_else(|| {
+                    c.fail(
+                        &format!("{at}.component"),
+                        &format!("\"{}\"", b.component),
+                        &format!("one of the rotors [{}]", rotors.join(", ")),
+                    )
+                })?;
+            c.within(
+                &format!("{at}.amplitude"),
+                b.amplitude,
+                0.0,
+                0.01,
+                "0 to 0.01 (m)",
+            )?;
+            c.finite(&format!("{at}.phase_deg"), b.phase_deg)?;
+            Ok(Bow {
+                component,
+                amplitude: b.amplitude,
+                phase: b.phase_deg.to_radians(),
+                speed_factor: match spool {
+                    crate::model::Spool::Inner => 1.0,
+                    crate::model::Spool::Outer => ratio,
+                },
+            })
+        })
+        .collect()
+}
+
 /// A force direction, checked.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ForceDirection {
@@ -201,30 +323,27 @@ impl Background {
     }
 }
 
-/// One harmonic force component on a node: f(t) = Re(F̂ e^{iωt}) on its x
-/// and y DOF.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One harmonic force component: f(t) = Re(F̂ e^{iωt}) on each of a set of
+/// DOF (a node's x and y for a point force; many for a distributed one,
+/// such as a bowed shaft's elastic force).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Phasor {
-    /// Node (0-based).
-    pub node: usize,
     /// Angular frequency ω (rad/s).
     pub omega: f64,
-    /// F̂ on x (N).
-    pub x: Complex<f64>,
-    /// F̂ on y (N).
-    pub y: Complex<f64>,
+    /// (global DOF, F̂ (N or N·m)) pairs.
+    pub forces: Vec<(usize, Complex<f64>)>,
 }
 
 impl Phasor {
-    /// A force of peak `amplitude` (N) and phase `phase` (rad) at ω (rad/s).
+    /// A force of peak `amplitude` (N) and phase `phase` (rad) at ω (rad/s)
+    /// on `node` (0-based).
     pub fn new(node: usize, omega: f64, amplitude: f64, phase: f64, d: ForceDirection) -> Phasor {
         let (x, y) = d.components();
         let p = Complex::from_polar(amplitude, phase);
+        let dof = DOF_PER_NODE * node;
         Phasor {
-            node,
             omega,
-            x: x * p,
-            y: y * p,
+            forces: vec![(dof, x * p), (dof + 1, y * p)],
         }
     }
 }

@@ -22,8 +22,10 @@ use std::f64::consts::TAU;
 use nalgebra::DMatrix;
 
 use super::SimError;
+use super::events::ContactEvent;
 use super::events::ContactTracker;
 use super::linear::{Grid, Output};
+use super::looseness::LooseMount;
 use super::scenario::{Quantity, Rub, Scenario};
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
@@ -152,21 +154,33 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     acc.iter().sum::<f64>() + tail
 }
 
-/// Relative rotor–casing displacement (m) and velocity (m/s), x and y.
-#[derive(Debug, Clone, Copy)]
+/// A relative displacement (m) and velocity (m/s), x and y.
+#[derive(Debug, Clone, Copy, Default)]
 struct Kinematics {
     displacement: [f64; 2],
     velocity: [f64; 2],
 }
 
-/// The contact operators in modal coordinates.
-struct ContactOperator {
-    /// R: rows of Φ_r giving d = (x_rotor − x_casing, y_rotor − y_casing).
+/// Most nonlinear elements one run may have (rub plus loose mounts).
+const MAX_ELEMENTS: usize = 4;
+
+/// A force that depends on the motion: the blade-casing contact, or a
+/// loose mount's stop.
+#[derive(Clone, Copy)]
+enum Law<'a> {
+    Rub(&'a Rub),
+    Mount(&'a LooseMount),
+}
+
+/// A nonlinear element in modal coordinates: its force F acts on the
+/// 2-component displacement d = R q (rotor minus casing for the rub, the
+/// mount node's for a mount) as Rᵀ F.
+struct Element<'a> {
+    law: Law<'a>,
+    /// R: the rows of Φ_r giving d.
     rel: [Vec<f64>; 2],
-    /// S⁻¹ Rᵀ, the modal response to a unit rub force in x and y.
+    /// S⁻¹ Rᵀ: the modal response to a unit force in x and y.
     response: [Vec<f64>; 2],
-    /// H = R S⁻¹ Rᵀ (m/N).
-    compliance: [[f64; 2]; 2],
 }
 
 /// A prepared integration of one scenario.
@@ -177,13 +191,15 @@ pub struct Integrator<'a> {
     omega_sq: Vec<f64>,
     s_inv: Vec<f64>,
     probe_rows: Vec<Vec<f64>>,
-    contact: Option<ContactOperator>,
+    elements: Vec<Element<'a>>,
+    /// H = R S⁻¹ Rᵀ of all elements stacked (m/N), (2m)² row-major.
+    compliance: Vec<f64>,
     reduced: &'a ReducedSystem,
 }
 
-/// The linear response the contact sees: rotor-minus-casing displacement
-/// and velocity (x, y) at every internal step (m, m/s).
-struct LinearContact {
+/// The linear response each element sees: its displacement and velocity
+/// (x, y) at every internal step (m, m/s).
+struct LinearPart {
     displacement: [Vec<f64>; 2],
     velocity: [Vec<f64>; 2],
 }
@@ -236,26 +252,45 @@ impl<'a> Integrator<'a> {
             .try_inverse()
             .expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
         let s_inv_rows: Vec<f64> = (0..r * r).map(|k| s_inv[(k / r, k % r)]).collect();
-        let contact = scenario.rub.as_ref().map(|rub| {
+        let difference = |a: Vec<f64>, b: Vec<f64>| -> Vec<f64> {
+            a.iter().zip(&b).map(|(x, y)| x - y).collect()
+        };
+        let rub = scenario.rub.iter().map(|rub| {
             let rel = [0, 1].map(|dir| {
-                let (a, b) = (
+                difference(
                     row(DOF_PER_NODE * rub.rotor_node + dir),
                     row(DOF_PER_NODE * rub.casing_node + dir),
-                );
-                a.iter().zip(&b).map(|(x, y)| x - y).collect::<Vec<f64>>()
+                )
             });
-            let response = [0, 1].map(|dir| {
-                (0..r)
-                    .map(|i| (0..r).map(|j| s_inv[(i, j)] * rel[dir][j]).sum())
-                    .collect::<Vec<f64>>()
-            });
-            let compliance = [0, 1].map(|i| [0, 1].map(|j| dot(&rel[i], &response[j])));
-            ContactOperator {
-                rel,
-                response,
-                compliance,
-            }
+            (Law::Rub(rub), rel)
         });
+        let mounts = (scenario.loose_mounts.iter()).map(|m| {
+            (
+                Law::Mount(m),
+                [0, 1].map(|dir| row(DOF_PER_NODE * m.node + dir)),
+            )
+        });
+        let elements: Vec<Element> = rub
+            .chain(mounts)
+            .map(|(law, rel)| {
+                let response = [0, 1].map(|dir| {
+                    (0..r)
+                        .map(|i| (0..r).map(|j| s_inv[(i, j)] * rel[dir][j]).sum())
+                        .collect::<Vec<f64>>()
+                });
+                Element { law, rel, response }
+            })
+            .collect();
+        let n = 2 * elements.len();
+        let compliance = (0..n * n)
+            .map(|k| {
+                let (a, b) = (k / n, k % n);
+                dot(
+                    &elements[a / 2].rel[a % 2],
+                    &elements[b / 2].response[b % 2],
+                )
+            })
+            .collect();
         Integrator {
             scenario,
             plan,
@@ -263,7 +298,8 @@ impl<'a> Integrator<'a> {
             s_inv: s_inv_rows,
             probe_rows: scenario.outputs.iter().map(|p| row(p.dof())).collect(),
             omega_sq,
-            contact,
+            elements,
+            compliance,
             reduced,
         }
     }
@@ -295,9 +331,9 @@ impl<'a> Integrator<'a> {
                 from: first_step,
             })
             .collect();
-        if let Some(op) = &self.contact {
+        for e in &self.elements {
             for quantity in [Quantity::Displacement, Quantity::Velocity] {
-                outputs.extend(op.rel.iter().map(|row| Output {
+                outputs.extend(e.rel.iter().map(|row| Output {
                     row: row.clone(),
                     quantity,
                     from: 0,
@@ -306,14 +342,17 @@ impl<'a> Integrator<'a> {
         }
         let mut linear =
             super::linear::response(self.scenario, self.reduced, self.grid(), &outputs)?;
-        let contact = (self.contact.is_some()).then(|| {
-            let mut rel = linear.split_off(self.probe_rows.len());
-            let velocity = [rel.remove(2), rel.remove(2)];
-            LinearContact {
-                displacement: [rel.remove(0), rel.remove(0)],
-                velocity,
-            }
-        });
+        let mut rest = linear.split_off(self.probe_rows.len()).into_iter();
+        let parts: Vec<LinearPart> = (self.elements.iter())
+            .map(|_| {
+                let mut next = || rest.next().expect("four series per element");
+                let displacement = [next(), next()];
+                LinearPart {
+                    displacement,
+                    velocity: [next(), next()],
+                }
+            })
+            .collect();
         let mut out = RawOutput {
             plan: self.plan,
             first_step,
@@ -323,36 +362,33 @@ impl<'a> Integrator<'a> {
             events: Vec::new(),
             max_newton_iterations: 0,
         };
-        if let (Some(lin), Some(op), Some(rub)) = (contact, &self.contact, &self.scenario.rub) {
-            self.integrate_contact(&mut out, &lin, op, rub)?;
+        if !self.elements.is_empty() {
+            self.integrate_nonlinear(&mut out, &parts)?;
         }
         Ok(out)
     }
 
-    /// Integrates the response to the contact forces from rest and adds it
-    /// to the probes of `out`; fills the rub force, events and energy.
-    fn integrate_contact(
-        &self,
-        out: &mut RawOutput,
-        lin: &LinearContact,
-        op: &ContactOperator,
-        rub: &Rub,
-    ) -> Result<(), SimError> {
+    /// Integrates the response to the nonlinear forces from rest and adds
+    /// it to the probes of `out`; fills the rub force, events and energy.
+    fn integrate_nonlinear(&self, out: &mut RawOutput, lin: &[LinearPart]) -> Result<(), SimError> {
         let r = self.reduced.size();
         let dt = self.plan.time_step;
         let nm = self.newmark;
+        let m = self.elements.len();
         let first_step = out.first_step;
         let kept = self.plan.steps - first_step;
-        let mut contact = vec![vec![0.0; kept]; self.probe_rows.len()];
-        let mut tracker = ContactTracker::new(rub.blades);
+        let mut response = vec![vec![0.0; kept]; self.probe_rows.len()];
+        let rub = self.scenario.rub.as_ref();
+        let mut tracker = rub.map(|rb| ContactTracker::new(rb.blades));
         let (mut q, mut v, mut a) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
-        let (mut d_n, mut dv_n, mut da_n) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        let mut previous = vec![Kinematics::default(); m];
+        let mut accel_n = vec![[0.0; 2]; m];
         let (mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         let (half_dt, two_over_dt) = (0.5 * dt, 2.0 / dt);
         for step in 0..self.plan.steps {
             let t = self.plan.start + (step + 1) as f64 * dt;
             // S q' = a + a0 q + a2 v + D w with w = a1 q + v (no external
-            // force: the contact response only). Since
+            // force: the nonlinear response only). Since
             // D = (S − a0 I − Λ)/a1, S⁻¹ D w = w/a1 − S⁻¹ (a0 I + Λ) w/a1, so
             // q' = q + (Δt/2) v + S⁻¹ g, g = a + (2/Δt) v − Λ (q + (Δt/2) v):
             // one dense product per step (β = 1/4, γ = 1/2).
@@ -364,37 +400,56 @@ impl<'a> Integrator<'a> {
             for i in 0..r {
                 q_new[i] += hist[i];
             }
-            let predicted = [dot(&op.rel[0], &q_new), dot(&op.rel[1], &q_new)];
-            let external = Kinematics {
-                displacement: [0, 1].map(|k| lin.displacement[k][step]),
-                velocity: [0, 1].map(|k| lin.velocity[k][step]),
+            let predicted: Vec<[f64; 2]> = (self.elements.iter())
+                .map(|e| [dot(&e.rel[0], &q_new), dot(&e.rel[1], &q_new)])
+                .collect();
+            let external: Vec<Kinematics> = (lin.iter())
+                .map(|l| Kinematics {
+                    displacement: [0, 1].map(|k| l.displacement[k][step]),
+                    velocity: [0, 1].map(|k| l.velocity[k][step]),
+                })
+                .collect();
+            let step_state = Step {
+                t,
+                predicted: &predicted,
+                previous: &previous,
+                external: &external,
             };
-            let previous = Kinematics {
-                displacement: d_n,
-                velocity: dv_n,
-            };
-            let (d, force, iters) =
-                self.solve_contact(op, rub, &mut tracker, t, predicted, previous, external)?;
+            let (d, forces, iters) = self.solve(&step_state, &mut tracker)?;
             out.max_newton_iterations = out.max_newton_iterations.max(iters);
-            for ((qi, rx), ry) in q_new.iter_mut().zip(&op.response[0]).zip(&op.response[1]) {
-                *qi += rx * force[0] + ry * force[1];
+            for (e, f) in self.elements.iter().zip(&forces) {
+                for ((qi, rx), ry) in q_new.iter_mut().zip(&e.response[0]).zip(&e.response[1]) {
+                    *qi += rx * f[0] + ry * f[1];
+                }
             }
-            let dv = [0, 1].map(|k| nm.a1 * (d[k] - d_n[k]) - dv_n[k]);
-            let da = [0, 1].map(|k| nm.a0 * (d[k] - d_n[k]) - nm.a2 * dv_n[k] - da_n[k]);
-            let total = [0, 1].map(|k| d[k] + external.displacement[k]);
-            let blown = total[0].hypot(total[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
-                != Some(std::cmp::Ordering::Less);
-            if blown {
-                return Err(self.blow_up(
-                    t,
-                    format!(
-                        "rotor–casing displacement {:.3e} m",
-                        total[0].hypot(total[1])
-                    ),
-                ));
+            for k in 0..m {
+                let total = [0, 1].map(|i| d[k][i] + external[k].displacement[i]);
+                if total[0].hypot(total[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
+                    != Some(std::cmp::Ordering::Less)
+                {
+                    return Err(self.blow_up(
+                        t,
+                        format!(
+                            "{} displacement {:.3e} m",
+                            self.elements[k].what(),
+                            total[0].hypot(total[1])
+                        ),
+                    ));
+                }
+                let p = previous[k];
+                let dv = [0, 1].map(|i| nm.a1 * (d[k][i] - p.displacement[i]) - p.velocity[i]);
+                let da = [0, 1].map(|i| {
+                    nm.a0 * (d[k][i] - p.displacement[i]) - nm.a2 * p.velocity[i] - accel_n[k][i]
+                });
+                previous[k] = Kinematics {
+                    displacement: d[k],
+                    velocity: dv,
+                };
+                accel_n[k] = da;
             }
-            tracker.advance(t, dt);
-            (d_n, dv_n, da_n) = (d, dv, da);
+            if let Some(tr) = tracker.as_mut() {
+                tr.advance(t, dt);
+            }
             for i in 0..r {
                 let a_new = nm.a0 * (q_new[i] - q[i]) - nm.a2 * v[i] - a[i];
                 v[i] = nm.a1 * (q_new[i] - q[i]) - v[i];
@@ -420,11 +475,17 @@ impl<'a> Integrator<'a> {
                 if !value.is_finite() {
                     return Err(self.blow_up(t, format!("{} = {value}", p.name())));
                 }
-                contact[k][sample] = value;
+                response[k][sample] = value;
                 out.probes[k][sample] += value;
             }
-            out.rub_force[0][sample] = force[0];
-            out.rub_force[1][sample] = force[1];
+            if let Some(k) = self
+                .elements
+                .iter()
+                .position(|e| matches!(e.law, Law::Rub(_)))
+            {
+                out.rub_force[0][sample] = forces[k][0];
+                out.rub_force[1][sample] = forces[k][1];
+            }
             if let Some(e) = out.energy.as_mut() {
                 let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
                 let strain: f64 = q
@@ -432,29 +493,49 @@ impl<'a> Integrator<'a> {
                     .zip(&self.omega_sq)
                     .map(|(x, w2)| 0.5 * w2 * x * x)
                     .sum();
-                e.push(kinetic + strain + tracker.potential(Some(rub)));
+                let stops: f64 = (self.elements.iter().zip(&d))
+                    .map(|(el, d)| match el.law {
+                        Law::Mount(mount) => mount.potential(*d),
+                        Law::Rub(_) => 0.0,
+                    })
+                    .sum();
+                let contact = tracker.as_ref().map_or(0.0, |tr| tr.potential(rub));
+                e.push(kinetic + strain + stops + contact);
             }
         }
-        // A linear, damped response cannot grow; the contact response can
-        // (friction feeds energy into a mode): it must be steady where it is
-        // meant to be — after the clearance has stopped changing and the
-        // first contact has happened.
-        let events = tracker.finish(self.scenario.integration.duration);
-        let first_contact = events.first().map_or(f64::INFINITY, |e| e.start_s);
-        let settled = rub.closure.settled_from().unwrap_or(0.0);
+        let events =
+            tracker.map_or_else(Vec::new, |tr| tr.finish(self.scenario.integration.duration));
+        self.check_growth(&response, &events)?;
+        out.events = events;
+        Ok(())
+    }
+
+    /// A linear, damped response cannot grow; the nonlinear response can
+    /// (friction feeds energy into a mode): it must be steady where it is
+    /// meant to be — after the clearance has stopped changing and the first
+    /// contact has happened.
+    fn check_growth(&self, response: &[Vec<f64>], events: &[ContactEvent]) -> Result<(), SimError> {
+        let dt = self.plan.time_step;
+        let kept = response.first().map_or(0, Vec::len);
+        let first_contact = match self.scenario.rub {
+            Some(_) => events.first().map_or(f64::INFINITY, |e| e.start_s),
+            None => 0.0,
+        };
+        let settled = (self.scenario.rub.as_ref())
+            .and_then(|r| r.closure.settled_from())
+            .unwrap_or(0.0);
         let steady_from = settled.max(first_contact).max(0.0);
         let from = ((steady_from / dt).ceil() as usize).min(kept);
         let min_len = (MIN_GROWTH_SPAN_S / dt) as usize;
         let limit = self.scenario.integration.max_rms_growth;
-        if let Some(ratio) = contact_growth(&contact, from, min_len).filter(|&r| r > limit) {
-            return Err(SimError::SelfExcited {
+        match contact_growth(response, from, min_len).filter(|&r| r > limit) {
+            Some(ratio) => Err(SimError::SelfExcited {
                 scenario: self.scenario.name.clone(),
                 growth: ratio,
                 limit,
-            });
+            }),
+            None => Ok(()),
         }
-        out.events = events;
-        Ok(())
     }
 
     fn blow_up(&self, t: f64, detail: String) -> SimError {
@@ -501,62 +582,150 @@ impl<'a> Integrator<'a> {
         total
     }
 
-    /// Newton on the contact response d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext),
-    /// with d_pred the contact response predicted without the new force and
-    /// d_ext the linear response; returns d (contact part), F and the
-    /// iterations.
-    #[allow(clippy::too_many_arguments)]
-    fn solve_contact(
+    /// An element's force (N) and its total derivative dF/dd (N/m) at time
+    /// t (s) for its total displacement d (m) and velocity ḋ (m/s).
+    fn element_force(
         &self,
-        op: &ContactOperator,
-        rub: &Rub,
-        tracker: &mut ContactTracker,
+        law: Law,
+        tracker: &mut Option<ContactTracker>,
         t: f64,
-        predicted: [f64; 2],
-        previous: Kinematics,
-        external: Kinematics,
-    ) -> Result<([f64; 2], [f64; 2], usize), SimError> {
+        d: [f64; 2],
+        dv: [f64; 2],
+    ) -> ([f64; 2], [[f64; 2]; 2]) {
+        match law {
+            Law::Rub(rub) => {
+                let tr = tracker.as_mut().expect("a rub has its contact tracker");
+                let f = self.contact_force(rub, tr, t, d, dv);
+                (f.force, f.d_force_d_disp)
+            }
+            Law::Mount(mount) => mount.force(d),
+        }
+    }
+
+    /// Newton on the elements' responses, stacked: d = d_pred + H F(d +
+    /// d_ext, ḋ(d) + ḋ_ext), d_pred the response predicted without the new
+    /// forces and d_ext the linear part; returns d (the elements' own
+    /// response), F and the iterations.
+    fn solve(&self, s: &Step, tracker: &mut Option<ContactTracker>) -> Result<Solved, SimError> {
         let nm = self.newmark;
-        let h = op.compliance;
-        let mut d = predicted;
-        let total = |d: [f64; 2]| {
-            let rate = [0, 1].map(|k| {
-                nm.a1 * (d[k] - previous.displacement[k]) - previous.velocity[k]
-                    + external.velocity[k]
-            });
-            ([0, 1].map(|k| d[k] + external.displacement[k]), rate)
+        let m = self.elements.len();
+        let n = 2 * m;
+        let h = |a: usize, b: usize| self.compliance[a * n + b];
+        let mut d = s.predicted.to_vec();
+        let total = |k: usize, d: [f64; 2]| {
+            let (p, e) = (s.previous[k], s.external[k]);
+            let rate =
+                [0, 1].map(|i| nm.a1 * (d[i] - p.displacement[i]) - p.velocity[i] + e.velocity[i]);
+            ([0, 1].map(|i| d[i] + e.displacement[i]), rate)
+        };
+        let evaluate = |d: &[[f64; 2]], tracker: &mut Option<ContactTracker>| {
+            (0..m)
+                .map(|k| {
+                    let (disp, rate) = total(k, d[k]);
+                    self.element_force(self.elements[k].law, tracker, s.t, disp, rate)
+                })
+                .collect::<Vec<_>>()
         };
         for iter in 1..=MAX_NEWTON {
-            let (disp, rate) = total(d);
-            let force = self.contact_force(rub, tracker, t, disp, rate);
-            if force.force == [0.0; 2] {
-                return Ok((d, force.force, iter));
+            let forces = evaluate(&d, tracker);
+            if forces.iter().all(|(f, _)| *f == [0.0; 2]) {
+                return Ok((d, forces.into_iter().map(|(f, _)| f).collect(), iter));
             }
-            let g = [0, 1]
-                .map(|i| d[i] - predicted[i] - h[i][0] * force.force[0] - h[i][1] * force.force[1]);
-            // J = I − H dF/dd (total derivative through ḋ(d)).
-            let hj = |i: usize, j: usize| {
-                h[i][0] * force.d_force_d_disp[0][j] + h[i][1] * force.d_force_d_disp[1][j]
-            };
-            let jac = [[1.0 - hj(0, 0), -hj(0, 1)], [-hj(1, 0), 1.0 - hj(1, 1)]];
-            let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
-            let step = [
-                -(jac[1][1] * g[0] - jac[0][1] * g[1]) / det,
-                -(-jac[1][0] * g[0] + jac[0][0] * g[1]) / det,
-            ];
-            d = [d[0] + step[0], d[1] + step[1]];
-            if !(step[0].is_finite() && step[1].is_finite()) {
-                return Err(self.blow_up(t, "singular contact Jacobian".into()));
+            let f = |b: usize| forces[b / 2].0[b % 2];
+            // J = I − H dF/dd, dF/dd block-diagonal (each element's own).
+            let mut jac = [[0.0; 2 * MAX_ELEMENTS]; 2 * MAX_ELEMENTS];
+            let mut g = [0.0; 2 * MAX_ELEMENTS];
+            for a in 0..n {
+                g[a] = d[a / 2][a % 2]
+                    - s.predicted[a / 2][a % 2]
+                    - (0..n).map(|b| h(a, b) * f(b)).sum::<f64>();
+                for (b, entry) in jac[a].iter_mut().enumerate().take(n) {
+                    let (k, j) = (b / 2, b % 2);
+                    let hj: f64 = (0..2).map(|i| h(a, 2 * k + i) * forces[k].1[i][j]).sum();
+                    *entry = f64::from(u8::from(a == b)) - hj;
+                }
             }
-            let (disp, rate) = total(d);
-            if step[0].hypot(step[1]) < NEWTON_TOL + 1e-9 * disp[0].hypot(disp[1]) {
-                let force = self.contact_force(rub, tracker, t, disp, rate).force;
-                return Ok((d, force, iter));
+            let step = solve_small(&mut jac, &mut g, n)
+                .ok_or_else(|| self.blow_up(s.t, "singular contact Jacobian".into()))?;
+            let mut size = 0.0_f64;
+            let mut reach = 0.0_f64;
+            for a in 0..n {
+                d[a / 2][a % 2] -= step[a];
+                size = size.hypot(step[a]);
+            }
+            if !size.is_finite() {
+                return Err(self.blow_up(s.t, "singular contact Jacobian".into()));
+            }
+            for (k, dk) in d.iter().enumerate() {
+                let (disp, _) = total(k, *dk);
+                reach = reach.max(disp[0].hypot(disp[1]));
+            }
+            if size < NEWTON_TOL + 1e-9 * reach {
+                let forces = evaluate(&d, tracker);
+                return Ok((d, forces.into_iter().map(|(f, _)| f).collect(), iter));
             }
         }
         Err(SimError::NoConvergence {
             scenario: self.scenario.name.clone(),
-            time_s: t,
+            time_s: s.t,
         })
     }
+}
+
+/// What the Newton solve gives: each element's own response d (m), its
+/// force F (N), and the iterations taken.
+type Solved = (Vec<[f64; 2]>, Vec<[f64; 2]>, usize);
+
+/// One step's kinematics for the Newton solve.
+struct Step<'s> {
+    /// Time at the end of the step (s).
+    t: f64,
+    /// Each element's response predicted without the new forces (m).
+    predicted: &'s [[f64; 2]],
+    /// Each element's response at the previous step.
+    previous: &'s [Kinematics],
+    /// Each element's linear part at the end of the step.
+    external: &'s [Kinematics],
+}
+
+impl Element<'_> {
+    /// What the element's displacement is, for messages.
+    fn what(&self) -> &'static str {
+        match self.law {
+            Law::Rub(_) => "rotor–casing",
+            Law::Mount(_) => "loose-mount",
+        }
+    }
+}
+
+/// Solves a x = b for the leading n × n block by Gaussian elimination with
+/// partial pivoting (n ≤ 2 · MAX_ELEMENTS); `None` if singular.
+fn solve_small(
+    a: &mut [[f64; 2 * MAX_ELEMENTS]; 2 * MAX_ELEMENTS],
+    b: &mut [f64; 2 * MAX_ELEMENTS],
+    n: usize,
+) -> Option<[f64; 2 * MAX_ELEMENTS]> {
+    for col in 0..n {
+        let pivot = (col..n).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if a[pivot][col] == 0.0 || !a[pivot][col].is_finite() {
+            return None;
+        }
+        a.swap(col, pivot);
+        b.swap(col, pivot);
+        let (top, below) = a.split_at_mut(col + 1);
+        let pivot_row = &top[col];
+        for (row, r) in below.iter_mut().enumerate().take(n - col - 1) {
+            let factor = r[col] / pivot_row[col];
+            for (x, p) in r[col..n].iter_mut().zip(&pivot_row[col..n]) {
+                *x -= factor * p;
+            }
+            b[col + 1 + row] -= factor * b[col];
+        }
+    }
+    let mut x = [0.0; 2 * MAX_ELEMENTS];
+    for row in (0..n).rev() {
+        let rest: f64 = (row + 1..n).map(|k| a[row][k] * x[k]).sum();
+        x[row] = (b[row] - rest) / a[row][row];
+    }
+    Some(x)
 }

@@ -3,7 +3,9 @@
 //! unbalance and engine tones (harmonic: one complex solve
 //! (Λ − ω² I + iω D) Q̂ = Φᵀ F̂ per component) and the engine background
 //! (periodic random forces: H(f_k) X_k bin by bin through the complex
-//! modes). The response of a healthy run is exactly this; a rub run adds
+//! modes), and transient forces (impacts, unbalance steps, bearing
+//! defects: their histories transformed on the same grid). The response of
+//! a healthy run is exactly this; a rub run adds
 //! the response to the contact forces (`integrator`), by superposition.
 
 use nalgebra::{Complex, DMatrix, DVector};
@@ -43,8 +45,9 @@ pub struct Grid {
 /// recurrence in between drifts by ~1e-16 per sample).
 const REANCHOR: usize = 1024;
 
-/// Every harmonic force of `s`: the unbalances (forward, m e Ω²) and the
-/// tones' components.
+/// Every harmonic force of `s`: the unbalances (forward, m e Ω²), the
+/// tones' components, the loose mounts' static loads and the bows' elastic
+/// forces.
 pub fn phasors(s: &Scenario) -> Vec<Phasor> {
     let unbalance = s.unbalance.iter().map(|u| {
         let w = u.speed_factor * s.spin;
@@ -57,7 +60,17 @@ pub fn phasors(s: &Scenario) -> Vec<Phasor> {
         )
     });
     let tones = s.tones.iter().flat_map(|t| t.phasors(s.spin, s.ratio));
-    unbalance.chain(tones).collect()
+    // A loose mount's static load: a force at ω = 0.
+    let preloads = (s.loose_mounts.iter())
+        .filter(|m| m.preload != [0.0; 2])
+        .map(|m| Phasor {
+            omega: 0.0,
+            forces: (0..2)
+                .map(|d| (DOF_PER_NODE * m.node + d, Complex::new(m.preload[d], 0.0)))
+                .collect(),
+        });
+    let bows = s.bows.iter().map(|b| b.phasor(&s.model, s.spin));
+    unbalance.chain(tones).chain(preloads).chain(bows).collect()
 }
 
 /// The rows of Φ_r of a node's x and y DOF.
@@ -78,8 +91,12 @@ pub fn modal_amplitude(s: &Scenario, reduced: &ReducedSystem, p: &Phasor) -> Vec
     let dynamic = DMatrix::from_fn(r, r, |i, j| {
         Complex::new(if i == j { w2[i] - w * w } else { 0.0 }, w * d[(i, j)])
     });
-    let [x, y] = node_rows(reduced, p.node);
-    let force = DVector::from_fn(r, |j, _| p.x * x[j] + p.y * y[j]);
+    let phi = reduced.basis();
+    let force = DVector::from_fn(r, |j, _| {
+        (p.forces.iter())
+            .map(|(dof, f)| f * phi[(*dof, j)])
+            .sum::<Complex<f64>>()
+    });
     dynamic
         .lu()
         .solve(&force)
@@ -87,6 +104,38 @@ pub fn modal_amplitude(s: &Scenario, reduced: &ReducedSystem, p: &Phasor) -> Vec
         .iter()
         .copied()
         .collect()
+}
+
+/// The largest excursion of the rotor towards the casing along the
+/// direction at angle θ (rad) that the steady harmonic response (unbalance,
+/// tones) can reach at the rub: Σ |ρ̂_h|, ρ̂_h the amplitude of the
+/// rotor-minus-casing displacement along e_r(θ) of component h (m) — the
+/// peak of a sum of sinusoids, reached when their phases align, as they
+/// nearly do over many revolutions of incommensurate speeds. 0 without a
+/// rub.
+pub fn radial_reach(s: &Scenario, reduced: &ReducedSystem, angle: f64) -> f64 {
+    let Some(rub) = &s.rub else {
+        return 0.0;
+    };
+    let ([rx, ry], [cx, cy]) = (
+        node_rows(reduced, rub.rotor_node),
+        node_rows(reduced, rub.casing_node),
+    );
+    let (c, sn) = (angle.cos(), angle.sin());
+    let row: Vec<f64> = (0..reduced.size())
+        .map(|j| c * (rx[j] - cx[j]) + sn * (ry[j] - cy[j]))
+        .collect();
+    phasors(s)
+        .iter()
+        .map(|p| {
+            let q = modal_amplitude(s, reduced, p);
+            row.iter()
+                .zip(&q)
+                .map(|(r, q)| q * *r)
+                .sum::<Complex<f64>>()
+                .norm()
+        })
+        .sum()
 }
 
 /// (1, iω, −ω²): displacement → the quantity, at ω (rad/s).
@@ -123,9 +172,9 @@ pub fn response(
             );
         }
     }
-    if !s.background.is_empty() {
-        let background = background_response(s, reduced, grid, outputs)?;
-        for (out, b) in series.iter_mut().zip(background) {
+    if !(s.background.is_empty() && s.transients.is_empty()) {
+        let spectral = spectral_response(s, reduced, grid, outputs)?;
+        for (out, b) in series.iter_mut().zip(spectral) {
             out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
         }
     }
@@ -160,21 +209,40 @@ fn smooth_length(n: usize) -> usize {
         .expect("smooth numbers are unbounded")
 }
 
-/// The response to the background forces: drawn on a periodic grid of a
-/// smooth length ≥ `grid.len` at `grid.dt` (its sample 0 at grid sample 0),
-/// so it is their exact periodic steady state, bin by bin
-/// Y(f_k) = Σ_j H_j(f_k) X_j,k with H from the complex modes.
-fn background_response(
+/// The response to the background and transient forces: drawn (or
+/// transformed) on a periodic grid of a smooth length ≥ `grid.len` at
+/// `grid.dt` (its sample 0 at grid sample 0), so it is their exact periodic
+/// steady state, bin by bin Y(f_k) = Σ_j H_j(f_k) X_j,k with H from the
+/// complex modes. Transients are kept up to the output Nyquist frequency
+/// (the recording holds nothing above it); a transient's response that
+/// runs past the end of the grid wraps to its start, inside the settling.
+fn spectral_response(
     s: &Scenario,
     reduced: &ReducedSystem,
     grid: Grid,
     outputs: &[Output],
 ) -> Result<Vec<Vec<f64>>, SimError> {
-    let spectra = ForceSpectra::draw(&s.background, smooth_length(grid.len), grid.dt);
+    let len = smooth_length(grid.len);
+    let mut bins = ForceSpectra::band(&s.background, len, grid.dt);
+    if !s.transients.is_empty() {
+        let nyquist = 0.5 * s.integration.output_rate_hz * len as f64 * grid.dt;
+        bins = 1..(nyquist.floor() as usize).min(len.saturating_sub(1) / 2) + 1;
+    }
+    let mut spectra = ForceSpectra::new(len, grid.dt, bins);
+    spectra.add_background(&s.background);
+    for t in &s.transients {
+        for (dof, series) in t.forces(s.spin, grid.first_time, grid.dt, len) {
+            spectra.add_series(dof, &series);
+        }
+    }
     let modes = ComplexModes::new(reduced, s.spin, s.ratio)
         .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
+    let phi = reduced.basis();
     let participation: Vec<Vec<Complex<f64>>> = (spectra.inputs.iter())
-        .map(|input| modes.participation_of(&node_rows(reduced, input.node)[input.direction]))
+        .map(|input| {
+            let row: Vec<f64> = (0..reduced.size()).map(|j| phi[(input.dof, j)]).collect();
+            modes.participation_of(&row)
+        })
         .collect();
     let observation: Vec<Vec<Complex<f64>>> = outputs
         .iter()

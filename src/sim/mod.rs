@@ -7,9 +7,11 @@ pub mod events;
 pub mod excitation;
 pub mod integrator;
 pub mod linear;
+pub mod looseness;
 pub mod output;
 pub mod psd;
 pub mod scenario;
+pub mod transient;
 
 pub use events::ContactEvent;
 pub use integrator::{Integrator, RawOutput, StepPlan};
@@ -90,7 +92,9 @@ pub fn default_basis(s: &Scenario) -> Result<ReducedSystem, SimError> {
         .flat_map(|r| [r.rotor_node, r.casing_node])
         .chain(s.unbalance.iter().map(|u| u.node))
         .chain(s.tones.iter().map(|t| t.node))
-        .chain(s.background.iter().map(|b| b.node));
+        .chain(s.background.iter().map(|b| b.node))
+        .chain(s.transients.iter().flat_map(|t| t.nodes()))
+        .chain(s.loose_mounts.iter().map(|m| m.node));
     let mut dofs: Vec<usize> = nodes
         .flat_map(|n| [DOF_PER_NODE * n, DOF_PER_NODE * n + 1])
         .collect();

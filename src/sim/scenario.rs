@@ -7,7 +7,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::excitation::{
-    Background, BackgroundSpec, Tone, ToneSpec, check_background, check_tones,
+    Background, BackgroundSpec, Bow, BowSpec, Tone, ToneSpec, check_background, check_bows,
+    check_tones,
+};
+use super::looseness::{LooseMount, LooseMountSpec, check_loose_mounts};
+use super::transient::{
+    BearingDefectSpec, ImpactSpec, Transient, UnbalanceStepSpec, check_transients,
 };
 use crate::input::{Checker, InputError, load_toml};
 use crate::limits::{MAX_BLADES, MAX_RUN_SAMPLES, MAX_STEPS};
@@ -34,6 +39,21 @@ pub struct ScenarioFile {
     /// Stationary random forces (engine background).
     #[serde(default)]
     pub background: Vec<BackgroundSpec>,
+    /// Foreign-object impacts.
+    #[serde(default)]
+    pub impacts: Vec<ImpactSpec>,
+    /// Sudden unbalance growth.
+    #[serde(default)]
+    pub unbalance_steps: Vec<UnbalanceStepSpec>,
+    /// Rolling-element bearing defects.
+    #[serde(default)]
+    pub bearing_defects: Vec<BearingDefectSpec>,
+    /// Engine mounts gone loose.
+    #[serde(default)]
+    pub loose_mounts: Vec<LooseMountSpec>,
+    /// Bowed rotors.
+    #[serde(default)]
+    pub bows: Vec<BowSpec>,
     /// Blade-casing rub; absent: healthy.
     #[serde(default)]
     pub rub: Option<RubSpec>,
@@ -323,6 +343,10 @@ pub struct Rub {
     pub tip_offsets: Vec<f64>,
     /// Clearance closure over time.
     pub closure: Closure,
+    /// How far the rotor's steady orbit carries the tips towards each dent
+    /// (m; see `linear::radial_reach`), where known: the interference and
+    /// onset below count it. Empty: not counted.
+    pub dent_reach: Vec<f64>,
     /// Contact law.
     pub law: ContactLaw,
 }
@@ -338,16 +362,25 @@ impl Rub {
         }
     }
 
-    /// The longest blade's static interference at time t (s) (m): how deep
-    /// its tip would reach into the deepest dent with the rotor and casing
-    /// at rest; contact needs no vibration once it is positive.
+    /// The first time in [from, to] (s) at which the longest blade's
+    /// interference is positive: the onset of the rub, if any.
+    pub fn onset_time(&self, from: f64, to: f64) -> Option<f64> {
+        let short = self.interference(from) - self.closure.at(from).0;
+        (self
+            .closure
+            .first_reaching(-short + f64::MIN_POSITIVE, from))
+        .filter(|t| *t <= to)
+    }
+
+    /// The longest blade's interference at time t (s) (m): how deep its tip
+    /// would reach into the dent it reaches deepest, with the rotor on its
+    /// steady orbit where [`Rub::dent_reach`] is known (else at rest);
+    /// contact needs nothing more once it is positive.
     pub fn interference(&self, t: f64) -> f64 {
         let longest = self.tip_offsets.iter().copied().fold(0.0, f64::max);
-        let deepest = self
-            .clearance
-            .dents
-            .iter()
-            .map(|d| d.depth)
+        let reach = |k: usize| self.dent_reach.get(k).copied().unwrap_or(0.0);
+        let deepest = (self.clearance.dents.iter().enumerate())
+            .map(|(k, d)| d.depth + reach(k))
             .fold(0.0, f64::max);
         deepest + longest + self.closure.at(t).0 - self.clearance.nominal
     }
@@ -383,6 +416,13 @@ pub struct Scenario {
     pub tones: Vec<Tone>,
     /// Engine background sources.
     pub background: Vec<Background>,
+    /// Transient forces (impacts, unbalance steps, bearing defects).
+    pub transients: Vec<Transient>,
+    /// Loose engine mounts (their linear stiffness in `model` is cut to
+    /// the residual).
+    pub loose_mounts: Vec<LooseMount>,
+    /// Bowed rotors.
+    pub bows: Vec<Bow>,
     /// The rub, if any.
     pub rub: Option<Rub>,
     /// Integration settings.
@@ -402,8 +442,13 @@ impl Scenario {
     }
 
     /// Checks a parsed scenario against its model; `path` names it in errors.
-    pub fn check(file: ScenarioFile, model: Model, path: &Path) -> Result<Scenario, InputError> {
+    pub fn check(
+        file: ScenarioFile,
+        mut model: Model,
+        path: &Path,
+    ) -> Result<Scenario, InputError> {
         let c = Checker::new(path);
+        let loose_mounts = check_loose_mounts(&c, &file.loose_mounts, &mut model)?;
         model.require_grounded()?;
         let op = file.operating;
         c.positive("operating.speed_rpm", op.speed_rpm, "rpm")?;
@@ -461,6 +506,15 @@ impl Scenario {
         }
         let tones = check_tones(&c, &file.tones, &model, op.ratio)?;
         let background = check_background(&c, &file.background, &model, 0.5 * g.output_rate_hz)?;
+        let bows = check_bows(&c, &file.bows, &model, op.ratio)?;
+        let transients = check_transients(
+            &c,
+            &file.impacts,
+            &file.unbalance_steps,
+            &file.bearing_defects,
+            &model,
+            op.ratio,
+        )?;
         let outputs = if file.outputs.is_empty() {
             default_probes(rub.as_ref())
         } else {
@@ -476,6 +530,9 @@ impl Scenario {
             unbalance,
             tones,
             background,
+            transients,
+            loose_mounts,
+            bows,
             rub,
             integration: g.clone(),
             outputs,
@@ -603,6 +660,7 @@ fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError>
         blades: row.count,
         tip_offsets: r.tip_offsets.clone(),
         closure,
+        dent_reach: Vec::new(),
         clearance: Clearance {
             nominal: r.clearance,
             dents,
