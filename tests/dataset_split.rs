@@ -150,17 +150,18 @@ fn generated_splits_never_share_a_build_and_are_counted() {
 
 #[test]
 fn class_balance_per_split_follows_the_configured_weights() {
-    // Classes are drawn per recording from the scenario's weights (0.5,
-    // 0.3, 0.2), independently of the build's split, so within every split
-    // each class share must match its weight within a binomial bound (4σ).
+    // Classes are drawn per recording from the scenario's weights,
+    // independently of the build's split, so within every split each class
+    // share must match its weight within a binomial bound (4σ).
     let d = rubsim::dataset::DatasetScenario::load(std::path::Path::new("scenarios/default.toml"))
         .unwrap();
     let ratios: SplitRatios = "0.7,0.15,0.15".parse().unwrap();
-    let weights = [
-        ("healthy", 0.5),
-        ("rub_single_point", 0.3),
-        ("rub_multi_point", 0.2),
-    ];
+    let all = d.file.classes.all();
+    let total: f64 = all.iter().sum();
+    let weights: Vec<(&str, f64)> = (rubsim::dataset::scenario::CLASS_NAMES.iter())
+        .zip(all)
+        .map(|(c, w)| (*c, w / total))
+        .collect();
     let mut counts: BTreeMap<(Split, &str), f64> = BTreeMap::new();
     let mut totals: BTreeMap<Split, f64> = BTreeMap::new();
     for index in 0..6000u64 {
@@ -171,7 +172,7 @@ fn class_balance_per_split_follows_the_configured_weights() {
     }
     for split in Split::ALL {
         let n = totals[&split];
-        for (class, p) in weights {
+        for &(class, p) in &weights {
             let got = counts.get(&(split, class)).copied().unwrap_or(0.0);
             let sigma = (n * p * (1.0 - p)).sqrt();
             println!(

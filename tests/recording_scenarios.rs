@@ -43,22 +43,29 @@ const SHORT: [(&str, &str); 2] = [
 ];
 
 fn class_only(class: &str) -> String {
-    let w = |c: &str| if c == class { "1.0" } else { "0.0" };
-    format!(
-        "healthy = {}\nrub_single_point = {}\nrub_multi_point = {}",
-        w("healthy"),
-        w("rub_single_point"),
-        w("rub_multi_point")
-    )
+    (rubsim::dataset::scenario::CLASS_NAMES.iter())
+        .map(|c| format!("{c} = {}", if *c == class { "1.0" } else { "0.0" }))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
-const WEIGHTS: &str = "healthy = 0.5\nrub_single_point = 0.3\nrub_multi_point = 0.2";
+/// The `[classes]` lines of `scenarios/default.toml`.
+const WEIGHTS: &str = "healthy = 0.35\nrub_single_point = 0.2\nrub_multi_point = 0.15\n\
+                       unbalance_change = 0.06\nmisalignment = 0.06\nmount_looseness = 0.06\n\
+                       bearing_defect = 0.06\nforeign_object = 0.06";
 
 #[test]
 fn recordings_round_trip_and_pass_the_independent_readers() {
     let dir = tmp("readers");
     let mut files = Vec::new();
-    for class in ["healthy", "rub_single_point", "rub_multi_point"] {
+    let classes = [
+        "healthy",
+        "rub_single_point",
+        "rub_multi_point",
+        "mount_looseness",
+        "bearing_defect",
+    ];
+    for class in classes {
         let weights = class_only(class);
         let path = scenario(&dir, class, &[SHORT[0], SHORT[1], (WEIGHTS, &weights)]);
         let s = DatasetScenario::load(&path).unwrap();
@@ -86,7 +93,7 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
                 tach.spool
             );
         }
-        if class != "healthy" {
+        if class.starts_with("rub") {
             assert!(!rec.rub_events.is_empty() && rec.label["severity_grade"] != "0");
         }
         files.push(out);
@@ -99,7 +106,7 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
         .unwrap();
     let stdout = String::from_utf8_lossy(&run.stdout);
     println!("{stdout}{}", String::from_utf8_lossy(&run.stderr));
-    assert!(run.status.success() && stdout.contains("3 passed, 0 failed"));
+    assert!(run.status.success() && stdout.contains("5 passed, 0 failed"));
 }
 
 #[test]
@@ -177,10 +184,10 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
                 "dent_half_width_deg = 5.0",
             ),
             (
-                "incursion_m = { log_uniform = [5.0e-6, 1.5e-3] }",
+                "incursion_m = { log_uniform = [3.0e-6, 1.5e-3] }",
                 "dent_depth_ratio = 1.3333333",
             ),
-            ("none = 0.55", "none = 1.0"),
+            ("none = 0.5", "none = 1.0"),
             (WEIGHTS, &weights),
         ],
     );

@@ -140,6 +140,9 @@ wait_until() { # DESCRIPTION COMMAND...: polls COMMAND every 0.05 s until the de
 running_with_a_file() { # INDEX
     [[ $(job_state "${array}_$1") == RUNNING && $(files "$T/submit/data-shards/shard-$1") -ge 1 ]]
 }
+attempt_logged() { # INDEX: its task has begun an attempt and said so in its log
+    grep -q '^== rubsim generate: job .* attempt' "data-shards/logs/generate-${array}_$1.log" 2>/dev/null
+}
 pending() { # JOBID
     [[ $(job_state "$1") == PENDING ]]
 }
@@ -165,6 +168,10 @@ echo "ci_slurm: cancelled shard 1 with $(files data-shards/shard-1) of $((count 
 # A requeue (node failure, preemption) keeps the job id: the log must keep
 # the first attempt's lines. Before the resubmission, so that its merge job
 # waits for this task too. Slurm delays a requeued job; start it now.
+# Requeue only once its first attempt has begun: on a busy machine Slurm
+# may not have launched task 0 yet, and a task requeued before its start has
+# one attempt, not two.
+wait_until "shard 0 began its first attempt" attempt_logged 0
 scontrol requeue "${array}_0"
 wait_until "shard 0 requeued" pending "${array}_0"
 scontrol update jobid="${array}_0" StartTime=now

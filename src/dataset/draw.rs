@@ -11,10 +11,9 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
-
 use rand::rngs::StdRng;
 
+use super::confusers::Confuser;
 use super::engine;
 use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation, RubDraw, SensorPlacement};
 use super::seeds::{Stream, rng, seed};
@@ -26,15 +25,16 @@ use crate::sim::scenario::{
 };
 
 /// Health class of a recording.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Class {
-    /// No contact.
+    /// No fault.
     Healthy,
-    /// One casing dent.
+    /// Rub at one casing dent.
     RubSinglePoint,
-    /// Several dents.
+    /// Rub at several dents.
     RubMultiPoint,
+    /// A fault that looks like rub.
+    Confuser(Confuser),
 }
 
 impl Class {
@@ -44,7 +44,13 @@ impl Class {
             Class::Healthy => "healthy",
             Class::RubSinglePoint => "rub_single_point",
             Class::RubMultiPoint => "rub_multi_point",
+            Class::Confuser(c) => c.name(),
         }
+    }
+
+    /// Whether blades rub the casing in this class.
+    pub fn is_rub(self) -> bool {
+        matches!(self, Class::RubSinglePoint | Class::RubMultiPoint)
     }
 }
 
@@ -143,25 +149,19 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
     );
     let class = draw_class(f, index);
     let offsets = tip_offsets(d, build, &mut params);
-    let (rub, incursion_targets) = match class {
-        Class::Healthy => (None, Vec::new()),
-        Class::RubSinglePoint | Class::RubMultiPoint => {
-            let mut fault = match fault_draw {
-                0 => rng(f.seed, Stream::Fault, index),
-                k => rng(f.seed, Stream::FaultRedraw(k), index),
-            };
-            let (spec, targets) = draw_rub(&f.rub, class, offsets, &mut fault, &mut params);
-            (Some(spec), targets)
-        }
+    let mut fault = match fault_draw {
+        0 => rng(f.seed, Stream::Fault, index),
+        k => rng(f.seed, Stream::FaultRedraw(k), index),
     };
-    for key in fault_keys(f) {
-        params
-            .entry(key)
-            .or_insert_with(|| NOT_APPLICABLE.to_string());
-    }
+    let (rub, incursion_targets) = if class.is_rub() {
+        let (spec, targets) = draw_rub(&f.rub, class, offsets, &mut fault, &mut params);
+        (Some(spec), targets)
+    } else {
+        (None, Vec::new())
+    };
     let g = &f.integration;
     let chain_step = 1.0 / (CHAIN_RATE_FACTOR * g.output_rate_hz);
-    let file = ScenarioFile {
+    let mut file = ScenarioFile {
         name: format!("{}_{index:06}", f.name),
         model: None,
         operating: OperatingSpec { speed_rpm, ratio },
@@ -185,6 +185,14 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         },
         outputs: probes(d),
     };
+    if let Class::Confuser(c) = class {
+        c.draw(&f.confusers, &mut file, &mut fault, &mut params);
+    }
+    for key in fault_keys(f) {
+        params
+            .entry(key)
+            .or_insert_with(|| NOT_APPLICABLE.to_string());
+    }
     let mut scenario = Scenario::check(file, d.model.clone(), &d.path)?;
     if let Some(rb) = scenario.rub.as_mut() {
         if let Some(n) = f.rub.blades {
@@ -391,6 +399,9 @@ fn fault_keys(f: &super::scenario::DatasetFile) -> Vec<String> {
             keys.push(format!("rub.closure.{what}"));
         }
     }
+    for c in Confuser::ALL.iter().filter(|c| c.configured(&f.confusers)) {
+        keys.extend(c.keys());
+    }
     keys
 }
 
@@ -412,17 +423,23 @@ fn tip_offsets(d: &DatasetScenario, build: u64, params: &mut BTreeMap<String, St
 }
 
 fn draw_class(f: &super::scenario::DatasetFile, index: u64) -> Class {
-    let w = f.classes;
-    let weights = [w.healthy, w.rub_single_point, w.rub_multi_point];
-    let u = rand::RngExt::random::<f64>(&mut rng(f.seed, Stream::Class, index))
+    let weights = f.classes.all();
+    let mut u = rand::RngExt::random::<f64>(&mut rng(f.seed, Stream::Class, index))
         * weights.iter().sum::<f64>();
-    if u < weights[0] {
-        Class::Healthy
-    } else if u < weights[0] + weights[1] || weights[2] == 0.0 {
-        Class::RubSinglePoint
-    } else {
-        Class::RubMultiPoint
+    let classes = [Class::Healthy, Class::RubSinglePoint, Class::RubMultiPoint]
+        .into_iter()
+        .chain(Confuser::ALL.map(Class::Confuser));
+    let mut last = Class::Healthy;
+    for (class, w) in classes.zip(weights) {
+        if w > 0.0 {
+            last = class;
+            if u < w {
+                return class;
+            }
+        }
+        u -= w;
     }
+    last
 }
 
 /// x and y acceleration of every sensor node (a radial sensor is their

@@ -1,6 +1,7 @@
 //! Datasets: scenario files with drawn parameters, one draw per recording
 //! index, and the labelled recording of each draw.
 
+pub mod confusers;
 pub mod draw;
 pub mod engine;
 pub mod generate;

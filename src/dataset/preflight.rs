@@ -128,7 +128,9 @@ fn finest_oversampling(f: &DatasetFile) -> f64 {
     let mut step = 0.25 * period;
     if w.rub_single_point + w.rub_multi_point > 0.0 {
         let beta = f.rub.dent_half_width_deg.bounds().0.to_radians();
-        let omega = rad_per_s_from_rpm(f.operating.speed_rpm.bounds().1);
+        let fastest =
+            f.operating.speed_rpm.bounds().1 * (1.0 + f.operating.speed_variation.bounds().1);
+        let omega = rad_per_s_from_rpm(fastest);
         step = step.min(2.0 * beta / omega / g.steps_per_dent as f64);
     }
     (period / step).ceil()

@@ -395,8 +395,7 @@ fn too_deep(d: &DatasetScenario, dr: &Draw, events: &[ContactEvent]) -> Option<S
 /// incursion was too small for the orbit's actual peaks, or a closure
 /// pulse too short) — labelled a rub, it would be a healthy recording.
 fn no_contact(dr: &Draw, events: &[ContactEvent]) -> Option<String> {
-    (dr.class != Class::Healthy && events.is_empty())
-        .then(|| "no contact in the recording".to_string())
+    (dr.class.is_rub() && events.is_empty()).then(|| "no contact in the recording".to_string())
 }
 
 /// Draws, simulates and writes recording `index` to `out` in `layout`.
@@ -436,7 +435,7 @@ fn label(dr: &Draw, events: &[ContactEvent], state: &[bool]) -> BTreeMap<String,
     let onset = rub.and_then(|r| r.onset_time(0.0, duration));
     let mut l = BTreeMap::new();
     l.insert("class".into(), dr.class.name().to_string());
-    l.insert("rub".into(), (dr.class != Class::Healthy).to_string());
+    l.insert("rub".into(), dr.class.is_rub().to_string());
     l.insert("severity_grade".into(), sev.grade.to_string());
     l.insert(
         "incursion_depth_um".into(),

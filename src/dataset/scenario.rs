@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::confusers::{self, ConfuserDraws};
 use super::engine::{self, EngineDraw};
 use super::param::Param;
 use super::sensor_draw::SensorVariation;
@@ -39,6 +40,9 @@ pub struct DatasetFile {
     /// The engine's tones and background.
     #[serde(default)]
     pub engine: EngineDraw,
+    /// The confuser classes' faults.
+    #[serde(default)]
+    pub confusers: ConfuserDraws,
     /// The rub, used by the rub classes.
     pub rub: RubDraw,
     /// Time grid.
@@ -68,12 +72,55 @@ fn default_per_build() -> u64 {
 #[derive(Debug, Clone, Copy, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ClassWeights {
-    /// No contact.
+    /// No fault.
     pub healthy: f64,
-    /// One casing dent.
+    /// Rub at one casing dent.
     pub rub_single_point: f64,
-    /// Several dents.
+    /// Rub at several dents.
     pub rub_multi_point: f64,
+    /// A grown unbalance (`[confusers.unbalance_change]`).
+    #[serde(default)]
+    pub unbalance_change: f64,
+    /// Misalignment and a bowed rotor (`[confusers.misalignment]`).
+    #[serde(default)]
+    pub misalignment: f64,
+    /// A loose engine mount (`[confusers.mount_looseness]`).
+    #[serde(default)]
+    pub mount_looseness: f64,
+    /// A bearing defect (`[confusers.bearing_defect]`).
+    #[serde(default)]
+    pub bearing_defect: f64,
+    /// A foreign-object impact (`[confusers.foreign_object]`).
+    #[serde(default)]
+    pub foreign_object: f64,
+}
+
+impl ClassWeights {
+    /// The confusers' weights, in `Confuser::ALL` order.
+    pub fn confusers(&self) -> [f64; 5] {
+        [
+            self.unbalance_change,
+            self.misalignment,
+            self.mount_looseness,
+            self.bearing_defect,
+            self.foreign_object,
+        ]
+    }
+
+    /// Every class's weight: healthy, the two rubs, then the confusers.
+    pub fn all(&self) -> [f64; 8] {
+        let c = self.confusers();
+        [
+            self.healthy,
+            self.rub_single_point,
+            self.rub_multi_point,
+            c[0],
+            c[1],
+            c[2],
+            c[3],
+            c[4],
+        ]
+    }
 }
 
 /// Speeds: the build's operating point, and each recording's own point
@@ -286,6 +333,18 @@ impl DatasetScenario {
     }
 }
 
+/// Every class name, in [`ClassWeights::all`] order.
+pub const CLASS_NAMES: [&str; 8] = [
+    "healthy",
+    "rub_single_point",
+    "rub_multi_point",
+    "unbalance_change",
+    "misalignment",
+    "mount_looseness",
+    "bearing_defect",
+    "foreign_object",
+];
+
 /// Every sensor chain of a dataset runs at this multiple of the output rate
 /// (1): the simulated acceleration is brought to it whatever the internal
 /// step, so the chain — and everything it records about itself — is the
@@ -295,16 +354,13 @@ pub const CHAIN_RATE_FACTOR: f64 = 4.0;
 fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> {
     let c = Checker::new(path);
     let w = f.classes;
-    for (name, v) in [
-        ("healthy", w.healthy),
-        ("rub_single_point", w.rub_single_point),
-        ("rub_multi_point", w.rub_multi_point),
-    ] {
+    for (name, v) in CLASS_NAMES.iter().zip(w.all()) {
         c.non_negative(&format!("classes.{name}"), v, "relative weight")?;
     }
-    if w.healthy + w.rub_single_point + w.rub_multi_point <= 0.0 {
+    if w.all().iter().sum::<f64>() <= 0.0 {
         return Err(c.fail("classes", "all 0", "at least one weight > 0"));
     }
+    confusers::check(&c, &f.confusers, &w.confusers(), model)?;
     if f.recordings_per_build == 0 {
         return Err(c.fail("recordings_per_build", "0", "an integer ≥ 1"));
     }

@@ -15,9 +15,9 @@ pub const INCIPIENT_INCURSION_M: f64 = 50e-6;
 pub const INCIPIENT_REVOLUTION_FRACTION: f64 = 0.1;
 /// Incursion, as a fraction of the clearance D, below which a rub that is
 /// not incipient is light (grade 2), and below which it is moderate (3).
-pub const LIGHT_INCURSION_RATIO: f64 = 0.02;
+pub const LIGHT_INCURSION_RATIO: f64 = 0.05;
 /// See [`LIGHT_INCURSION_RATIO`].
-pub const MODERATE_INCURSION_RATIO: f64 = 0.1;
+pub const MODERATE_INCURSION_RATIO: f64 = 0.15;
 
 /// What the contact of one recording did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,8 +87,8 @@ impl Severity {
 
     /// 0 no contact; 1 incipient: one blade touched, or contact on fewer
     /// than 10 % of the revolutions, or an incursion under 50 µm; else by
-    /// incursion over the clearance D: 2 light (< 2 % of D), 3 moderate
-    /// (< 10 %), 4 severe.
+    /// incursion over the clearance D: 2 light (< 5 % of D), 3 moderate
+    /// (< 15 %), 4 severe.
     fn grade(&self, clearance: f64) -> u8 {
         if self.blades_touched == 0 {
             0
