@@ -1,6 +1,7 @@
 //! The top-level extractor: every feature of one channel record, in a fixed
 //! order, as a [`FeatureSet`] (one CSV row).
 
+use super::band_choice::{line_prominence, prominent_band};
 use super::bands::{SidebandEnergyRatio, SidebandFamily};
 use super::envelope::envelope_spectrum;
 use super::error::{Result, check_count, check_positive, check_signal};
@@ -62,7 +63,9 @@ pub struct Settings {
     pub sidebands: usize,
     /// Half-width of the band around k·F_imp, as a fraction of F_imp.
     pub harmonic_band_fraction: f64,
-    /// Envelope band; None chooses it by the fast kurtogram.
+    /// Envelope band; None chooses it: with N and f1 known, the tree band in
+    /// which the lines k·N·f1 stand out most ([`super::band_choice`]), else
+    /// the fast kurtogram's most impulsive band.
     pub envelope_band: Option<FrequencyBand>,
     /// Finest kurtogram level (2^level bands).
     pub kurtogram_max_level: u32,
@@ -212,10 +215,12 @@ fn push_envelope_and_impact(
     let s = &ctx.settings;
     let unit = ctx.signal_unit.as_str();
     let bank = FilterBank::new(signal, fs)?;
+    let expected_hz = (ctx.blade_count.zip(ctx.inner_spool_hz)).map(|(n, f1)| n as f64 * f1);
     let band = match s.envelope_band {
         Some(band) => FrequencyBand::new("envelope_band", band.low_hz, band.high_hz, fs)?,
         None => {
-            let k = fast_kurtogram(&bank, s.kurtogram_max_level, s.kurtogram_top_fraction * fs)?;
+            let top_hz = s.kurtogram_top_fraction * fs;
+            let k = fast_kurtogram(&bank, s.kurtogram_max_level, top_hz)?;
             out.push(
                 "kurtogram_centre_frequency",
                 "Hz",
@@ -234,7 +239,18 @@ fn push_envelope_and_impact(
                 "spectral kurtosis of that band (Gaussian 0)",
                 k.kurtosis,
             );
-            k.band
+            let prominent = match expected_hz {
+                Some(f0) => prominent_band(
+                    &bank,
+                    f0,
+                    s.harmonics,
+                    s.kurtogram_max_level,
+                    top_hz,
+                    s.window,
+                )?,
+                None => None,
+            };
+            prominent.map_or(k.band, |p| p.band)
         }
     };
     out.push(
@@ -266,6 +282,14 @@ fn push_envelope_and_impact(
         "impulse repetition frequency from the envelope spectrum",
         f,
     );
+    if let Some(f0) = expected_hz {
+        out.push(
+            "impact_line_prominence",
+            "1",
+            "mean over k of ln(envelope line at k N f1 / its local median), NaN if the band holds < 2",
+            line_prominence(&envelope, f0, s.harmonics, band.width_hz()).unwrap_or(f64::NAN),
+        );
+    }
     for (name, spool) in [("inner", ctx.inner_spool_hz), ("outer", ctx.outer_spool_hz)] {
         if let (Some(n), Some(spool)) = (ctx.blade_count, spool) {
             let expected = n as f64 * spool;

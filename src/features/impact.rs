@@ -1,19 +1,38 @@
-//! Impact (impulse repetition) frequency from the signal alone: a harmonic
-//! sum over the envelope spectrum picks the fundamental on a grid, then each
-//! harmonic's interpolated line refines it by weighted least squares,
-//! f = Σ w_k k f_k / Σ w_k k² with w_k = A_k² (harmonic k's frequency error
-//! falls with its amplitude, and k·f spreads the error over k).
+//! Impact (impulse repetition) frequency from the signal alone: a comb
+//! search over the whitened envelope spectrum picks the fundamental on a
+//! grid, then each harmonic's interpolated line refines it by weighted
+//! least squares, f = Σ w_k k f_k / Σ w_k k² with w_k = A_k² (harmonic k's
+//! frequency error falls with its amplitude, and k·f spreads the error
+//! over k).
+//!
+//! Why whitened and logarithmic: an envelope spectrum falls with frequency
+//! and holds isolated strong lines (beats of shaft orders and engine tones);
+//! a plain sum of amplitudes at k·f is won by whichever comb starts lowest
+//! or hits one strong line. Dividing by the local median (the envelope
+//! background) and summing ln(ratio) rewards a comb whose every harmonic
+//! stands out, which is what a train of impacts gives.
 
+use super::band_choice::median;
 use super::error::{Result, check_count, check_positive};
 use super::spectrum::{FrequencyBand, Peak, Spectrum};
+
+/// Floor of a whitened amplitude before its logarithm: one empty bin must
+/// not veto a comb (ln 1e-3 = -6.9, the weight of a few missing lines).
+const WHITENED_FLOOR: f64 = 1e-3;
+
+/// Share of the best comb score a sub-multiple f/2 or f/3 must reach to be
+/// taken instead (measured on the default dataset: 0.9 turned the one
+/// doubled estimate of 208 rub rows into the right one and made no new
+/// error; 0.75 made 8 estimates fall to N·f1/2).
+const SUBMULTIPLE_SHARE: f64 = 0.9;
 
 /// Estimated impact frequency.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImpactEstimate {
     /// Refined fundamental (Hz).
     pub frequency_hz: f64,
-    /// Σ of envelope amplitudes at k · f on the best grid point (signal unit).
-    pub harmonic_sum: f64,
+    /// Σ ln(amplitude / local median) at k · f of the chosen grid point (1).
+    pub comb_score: f64,
 }
 
 /// A harmonic k · f of the impact frequency read from a spectrum.
@@ -28,34 +47,60 @@ pub struct HarmonicLine {
 
 /// Estimate the impact frequency in `search` from an envelope spectrum,
 /// using `harmonics` (≥ 1) harmonics; those above the spectrum's top are
-/// left out.
+/// left out. The spectrum is whitened by its running median over ± a
+/// quarter of the search's lowest frequency (wide enough for a robust
+/// background, narrow enough never to hold two comb lines).
 pub fn impact_frequency(
     envelope: &Spectrum,
     search: &FrequencyBand,
     harmonics: usize,
 ) -> Result<ImpactEstimate> {
     check_count("harmonics", harmonics, 1)?;
+    check_positive("impact search low_hz", search.low_hz)?;
     let df = envelope.resolution_hz();
     let amplitudes = envelope.amplitudes();
     let top = (amplitudes.len() - 1) as f64 * df;
-    check_positive("impact search low_hz", search.low_hz)?;
-    // Grid fine enough that the k-th harmonic lands within half a bin.
-    let step = df / harmonics as f64;
-    let points = ((search.high_hz - search.low_hz) / step).floor() as usize + 1;
-    let (mut best_f, mut best_sum) = (search.low_hz, f64::NEG_INFINITY);
-    for i in 0..points {
-        let f = search.low_hz + i as f64 * step;
-        let sum: f64 = (1..=harmonics)
+    let whitened = whiten(amplitudes, ((0.25 * search.low_hz / df) as usize).max(3));
+    let score = |f: f64| -> f64 {
+        (1..=harmonics)
             .map(|k| k as f64 * f / df)
-            .take_while(|&x| x < (amplitudes.len() - 1) as f64)
+            .take_while(|&x| x < (whitened.len() - 1) as f64)
             .map(|x| {
                 let j = x as usize;
                 let t = x - j as f64;
-                amplitudes[j] * (1.0 - t) + amplitudes[j + 1] * t
+                (whitened[j] * (1.0 - t) + whitened[j + 1] * t)
+                    .max(WHITENED_FLOOR)
+                    .ln()
             })
-            .sum();
-        if sum > best_sum {
-            (best_f, best_sum) = (f, sum);
+            .sum()
+    };
+    // Grid fine enough that the k-th harmonic lands within half a bin.
+    let step = df / harmonics as f64;
+    let best_on = |low: f64, high: f64| -> (f64, f64) {
+        let points = ((high - low) / step).floor() as usize + 1;
+        (0..points)
+            .map(|i| low + i as f64 * step)
+            .map(|f| (f, score(f)))
+            .fold(
+                (low, f64::NEG_INFINITY),
+                |b, c| if c.1 > b.1 { c } else { b },
+            )
+    };
+    let (mut best_f, best_score) = best_on(search.low_hz, search.high_hz);
+    // A comb at f also scores at 2f and 3f when its higher lines stand out
+    // more (a wide band's low envelope lines sit among dense shaft-order
+    // beats): the lowest sub-multiple that keeps SUBMULTIPLE_SHARE of the
+    // score is the repetition rate.
+    if best_score > 0.0 {
+        let top_f = best_f;
+        for m in [2.0, 3.0] {
+            let g = top_f / m;
+            if g - df >= search.low_hz {
+                let (f, s) = best_on(g - df, g + df);
+                if s >= SUBMULTIPLE_SHARE * best_score {
+                    best_f = f;
+                }
+            }
         }
     }
     let (mut num, mut den) = (0.0, 0.0);
@@ -72,8 +117,39 @@ pub fn impact_frequency(
     let frequency_hz = if den > 0.0 { num / den } else { best_f };
     Ok(ImpactEstimate {
         frequency_hz,
-        harmonic_sum: best_sum,
+        comb_score: score(best_f),
     })
+}
+
+/// `amplitudes` divided by their running median over ± `half_width` bins
+/// (clipped at the ends); 1 where that median is 0 (no evidence either
+/// way). The median is taken every half_width / 4 bins and interpolated
+/// linearly between: the background varies slowly, and this costs a few
+/// hundred sorts of a window instead of one per bin.
+fn whiten(amplitudes: &[f64], half_width: usize) -> Vec<f64> {
+    let n = amplitudes.len();
+    let stride = (half_width / 4).max(1);
+    let mut scratch = Vec::with_capacity(2 * half_width + 1);
+    let knots: Vec<f64> = (0..n)
+        .step_by(stride)
+        .map(|c| {
+            scratch.clear();
+            scratch.extend_from_slice(
+                &amplitudes[c.saturating_sub(half_width)..(c + half_width + 1).min(n)],
+            );
+            median(&mut scratch)
+        })
+        .collect();
+    (0..n)
+        .map(|j| {
+            let (i, t) = (j / stride, (j % stride) as f64 / stride as f64);
+            let m = match knots.get(i + 1) {
+                Some(&next) => knots[i] + t * (next - knots[i]),
+                None => knots[i],
+            };
+            if m > 0.0 { amplitudes[j] / m } else { 1.0 }
+        })
+        .collect()
 }
 
 /// Lines at k · `fundamental_hz`, k = 1 ..= `harmonics`, each the largest

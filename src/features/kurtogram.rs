@@ -7,6 +7,8 @@
 //! gives K = ⟨|c|⁴⟩ / ⟨|c|²⟩² − 2, which is 0 for Gaussian noise and grows
 //! with impulsiveness. The band with the largest K wins.
 
+use std::ops::Range;
+
 use rustfft::num_complex::Complex;
 
 use super::error::{FeatureError, Result};
@@ -52,31 +54,42 @@ pub fn fast_kurtogram(bank: &FilterBank, max_level: u32, top_hz: f64) -> Result<
     let df = bank.resolution_hz();
     let mut best: Option<KurtogramPeak> = None;
     let mut buffer = Vec::new();
-    for (bands, level) in band_counts(max_level) {
-        let width = half / bands;
-        for i in 0..bands {
-            let bins = i * width..(i + 1) * width;
-            if bins.end as f64 * df > top_hz * (1.0 + 1e-12) {
-                continue;
-            }
-            bank.baseband(bins.clone(), &mut buffer);
-            let kurtosis = complex_kurtosis(&buffer);
-            if best.is_none_or(|b| kurtosis > b.kurtosis) {
-                best = Some(KurtogramPeak {
-                    band: FrequencyBand {
-                        low_hz: bins.start as f64 * df,
-                        high_hz: bins.end as f64 * df,
-                    },
-                    level,
-                    kurtosis,
-                });
-            }
+    for (bins, level) in tree_bands(half, max_level, top_hz / df) {
+        bank.baseband(bins.clone(), &mut buffer);
+        let kurtosis = complex_kurtosis(&buffer);
+        if best.is_none_or(|b| kurtosis > b.kurtosis) {
+            best = Some(KurtogramPeak {
+                band: FrequencyBand {
+                    low_hz: bins.start as f64 * df,
+                    high_hz: bins.end as f64 * df,
+                },
+                level,
+                kurtosis,
+            });
         }
     }
     best.ok_or(FeatureError::InvalidParameter {
         name: "kurtogram max_level",
         value: max_level as f64,
         allowed: "must leave at least one band".into(),
+    })
+}
+
+/// The bands of the 1/3-binary tree over `half` one-sided bins, levels
+/// 0 ..= `max_level` (band counts 1, 2, 3, 4, 6, 8, 12, …), as bin ranges
+/// with their level, keeping only those that end at or below bin `top_bin`.
+/// The kurtogram and the envelope band choice ([`super::band_choice`])
+/// search the same bands.
+pub(crate) fn tree_bands(
+    half: usize,
+    max_level: u32,
+    top_bin: f64,
+) -> impl Iterator<Item = (Range<usize>, f64)> {
+    band_counts(max_level).flat_map(move |(bands, level)| {
+        let width = half / bands;
+        (0..bands)
+            .map(move |i| (i * width..(i + 1) * width, level))
+            .filter(move |(bins, _)| bins.end as f64 <= top_bin * (1.0 + 1e-12))
     })
 }
 

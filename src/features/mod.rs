@@ -5,7 +5,8 @@
 //! - [`spectrum`], [`window`]: amplitude-correct windowed spectrum with
 //!   sub-bin peak correction; [`welch`]: PSD in unit²/Hz.
 //! - [`filter_bank`], [`envelope`], [`kurtogram`]: band-pass, Hilbert
-//!   envelope, envelope spectrum, fast kurtogram.
+//!   envelope, envelope spectrum, fast kurtogram; [`band_choice`]: the
+//!   envelope band where the expected impact lines stand out most.
 //! - [`impact`]: impact frequency and its harmonics; [`bands`]: dual-spool
 //!   sideband bands and energy ratios; [`orders`]: tach-based order lines.
 //! - [`time_domain`]: RMS, kurtosis, crest factor and kin; [`framing`]:
@@ -15,6 +16,7 @@
 //! - [`recording_rows`]: context and rows of one recording;
 //!   [`row_table`]: the keyed CSV of many recordings.
 
+pub mod band_choice;
 pub mod bands;
 pub mod envelope;
 pub mod error;
