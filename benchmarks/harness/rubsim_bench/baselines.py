@@ -17,12 +17,18 @@ Models on the feature table (every task; features of all channels side by
 side, log10 of the columns that are positive and span more than two
 decades, missing values set to the training median, standardised):
 
-- ``linear``: logistic regression (C = 1; regression tasks: ridge, α = 1).
+- ``linear``: logistic regression (C = 1); regression tasks: ridge with α
+  chosen from 10^-1 … 10^4 by leave-one-out on the training set (with
+  about a thousand features and a hundred recordings a fixed small α
+  interpolates and extrapolates wildly).
 - ``random_forest``: 300 trees (regression: a regression forest), seeded.
 
 A regression target that is positive on every training recording (a
 depth, a force) is fitted as log10 and predicted back as 10^y: its draws
-span decades, and a prediction can then not be negative.
+span decades, and a prediction can then not be negative. Predictions are
+kept inside the training targets' range: beyond it a linear model only
+extrapolates (one feature far out of range sent a ridge prediction to
+2.5 m on the tiny suite).
 
 ``cnn`` (cnn.py) on raw windows when torch is installed.
 """
@@ -99,16 +105,18 @@ def _prepare(x_train, x_test):
 def model_predict(name, kind, x_train, y_train, x_test, seed):
     """(scores or None, labels or None) of a feature-table model on x_test."""
     from sklearn.ensemble import RandomForestClassifier, RandomForestRegressor
-    from sklearn.linear_model import LogisticRegression, Ridge
+    from sklearn.linear_model import LogisticRegression, RidgeCV
 
     a, b = _prepare(x_train, x_test)
     if kind == "regression":
-        model = Ridge(alpha=1.0) if name == "linear" else RandomForestRegressor(
+        model = RidgeCV(alphas=np.logspace(-1, 4, 11)) if name == "linear" else RandomForestRegressor(
             n_estimators=300, random_state=seed, n_jobs=1)
         y = y_train.astype(float)
         if np.all(y > 0):
-            return 10.0 ** model.fit(a, np.log10(y)).predict(b), None
-        return model.fit(a, y).predict(b), None
+            p = 10.0 ** model.fit(a, np.log10(y)).predict(b)
+        else:
+            p = model.fit(a, y).predict(b)
+        return np.clip(p, y.min(), y.max()), None
     model = LogisticRegression(C=1.0, max_iter=5000) if name == "linear" else RandomForestClassifier(
         n_estimators=300, random_state=seed, n_jobs=1)
     model.fit(a, y_train)

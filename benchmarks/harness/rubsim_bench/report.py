@@ -2,7 +2,8 @@
 
 ``scores.json``: {"suite": identity and hashes, "skipped_splits", "counts",
 "predictions": {name: {task: metrics}}, "audit"}; the per-recording arrays
-the figures use (ROC points, regression values) are left out of it.
+the figures use (ROC points, regression values) are left out of it, and a
+metric without a value (an AUC of a subset with one class) is null.
 """
 
 from __future__ import annotations
@@ -23,6 +24,17 @@ def _ci(m, digits=3, scale=1.0) -> str:
     if not math.isfinite(v):
         return "n/a"
     return f"{v:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
+
+
+def _finite(x):
+    """``x`` with every non-finite float as None: JSON has no NaN."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
 
 
 def _light(scores: dict) -> dict:
@@ -116,7 +128,7 @@ def write(folder, suite_json, scores: dict, audit=None, skipped_baselines=None, 
     content = {"suite": identity, "skipped_splits": suite_json["skipped_splits"], "counts": suite_json["counts"],
                "predictions": _light(scores), "skipped_baselines": skipped_baselines or {},
                "audit": audit, "timings_s": timings or {}, "figures": made}
-    (folder / "scores.json").write_text(json.dumps(content, indent=1, sort_keys=True, allow_nan=True) + "\n",
+    (folder / "scores.json").write_text(json.dumps(_finite(content), indent=1, sort_keys=True, allow_nan=False) + "\n",
                                         encoding="utf-8")
     ident = suite_json["dataset_identity"]
     lines = [f"# Benchmark report: {suite_json['suite']}", "",

@@ -1,0 +1,211 @@
+//! The benchmark harness (`benchmarks/harness`, Python package
+//! `rubsim_bench`) end to end on `benchmarks/rubsim-rub-tiny.toml` (40
+//! default-scenario recordings): `rubsim-bench run` builds, fits the
+//! baselines, audits and reports; the impact frequency holds on the
+//! dataset's own rub draws; the harness's Python tests pass on the built
+//! suite; and two builds of a suite give the same hashes. Needs the
+//! environment of `tools/python_env.sh` (fails without it).
+
+mod dataset_support;
+mod python_env;
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use dataset_support::{scratch_dir, short_scenario};
+use python_env::python;
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `python -m ARGS` with the test's rubsim binary, printing the output.
+fn harness(args: &[&dyn AsRef<std::ffi::OsStr>], env: &[(&str, &Path)]) -> Output {
+    let mut c = Command::new(python());
+    c.env("RUBSIM", env!("CARGO_BIN_EXE_rubsim"));
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    let o = c.args(args).output().unwrap();
+    println!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            (header.iter().map(|h| h.to_string()))
+                .zip(l.split(',').map(str::to_string))
+                .collect()
+        })
+        .collect()
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn tiny_suite_builds_scores_and_passes_the_harness_tests() {
+    let out = scratch_dir("benchmark_suite").join("tiny");
+    let suite = root().join("benchmarks/rubsim-rub-tiny.toml");
+    let out_s = out.to_str().unwrap();
+    let o = harness(
+        &[
+            &"-m",
+            &"rubsim_bench",
+            &"run",
+            &suite,
+            &"--out",
+            &out_s,
+            &"--jobs",
+            &"2",
+        ],
+        &[],
+    );
+    // Exit 1 is a failed shortcut audit: at 40 recordings a field without
+    // information reaches 0.5 ± 0.09 (σ of the AUC), so random per-build
+    // fields cross 0.6; the audit is judged on the default suite.
+    let code = o.status.code();
+    assert!(
+        code == Some(0) || code == Some(1),
+        "rubsim-bench run: {code:?}"
+    );
+    let suite_json = json(&out.join("suite.json"));
+    let scores = json(&out.join("report/scores.json"));
+    let tasks = suite_json["tasks"].as_object().unwrap();
+    assert!(tasks.contains_key("detection/iid") && tasks.contains_key("incursion_depth/iid"));
+    assert!(suite_json["skipped_splits"]["unseen_engine"].is_string());
+    for (baseline, binary_only) in [
+        ("rms", true),
+        ("impact_band", true),
+        ("envelope", true),
+        ("linear", false),
+        ("random_forest", false),
+    ] {
+        let per = scores["predictions"][baseline].as_object().unwrap();
+        for (task, info) in tasks {
+            let applies = !binary_only || info["kind"] == "binary";
+            assert_eq!(per.contains_key(task), applies, "{baseline} {task}");
+        }
+    }
+    // The envelope rule finds every rub of the tiny suite's i.i.d. test set
+    // (its rubs are grade 2 and above; measured AUC 1.0).
+    let env_auc = scores["predictions"]["envelope"]["detection/iid"]["auc"]["value"]
+        .as_f64()
+        .unwrap();
+    println!("envelope rule detection/iid AUC {env_auc}");
+    assert!(env_auc >= 0.95, "{env_auc}");
+
+    impact_frequency_holds_on_the_rub_draws(&out);
+
+    let o = harness(
+        &[
+            &"-m",
+            &"unittest",
+            &"discover",
+            &"-s",
+            &root().join("benchmarks/harness/tests"),
+            &"-t",
+            &root().join("benchmarks/harness"),
+        ],
+        &[("RUBSIM_BENCH_DIR", &out)],
+    );
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "harness tests failed");
+    assert!(!stderr.contains("skipped"), "no harness test may skip here");
+}
+
+/// `impact_frequency` within 1 % of N·f1 on the rub rows of the tiny
+/// suite's feature table, per channel. Its 40 recordings are the default
+/// scenario's first 40 (files depend on the index only); measured there:
+/// 89 of 92 rub rows of grade ≥ 2, per channel 21–23 of 23 (the misses are
+/// channels on which the rub lines do not rise above the background:
+/// docs/features.md). Bounds: ≥ 95 % of all rows, ≥ 90 % per channel (one
+/// more miss on a channel breaks it); grade 1 (< 100 N) ≥ 80 % once five
+/// such rows exist.
+fn impact_frequency_holds_on_the_rub_draws(out: &Path) {
+    let rows = csv_rows(&out.join("features.csv"));
+    let mut per: BTreeMap<(String, bool), (usize, usize)> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r["class"].starts_with("rub")) {
+        let grade: u32 = r["severity_grade"].parse().unwrap();
+        let dev: f64 = r["impact_deviation_inner"].parse().unwrap();
+        let e = per.entry((r["channel"].clone(), grade >= 2)).or_default();
+        e.0 += usize::from(dev.abs() < 0.01);
+        e.1 += 1;
+    }
+    println!("impact frequency within 1 % of N f1 (channel, grade >= 2): {per:?}");
+    let (hits, total) =
+        (per.iter().filter(|((_, g), _)| *g)).fold((0, 0), |(h, t), (_, (a, b))| (h + a, t + b));
+    assert!(total >= 40, "{total} rub rows of grade >= 2");
+    assert!(hits as f64 >= 0.95 * total as f64, "{hits} of {total}");
+    for ((channel, severe), (h, t)) in &per {
+        let bound = if *severe { 0.90 } else { 0.80 };
+        if *severe || *t >= 5 {
+            assert!(
+                *h as f64 >= bound * *t as f64,
+                "{channel} grade>=2 {severe}: {h} of {t}"
+            );
+        }
+    }
+}
+
+/// The suite TOML of a 16-recording build of the short default scenario
+/// (0.25 s records): detection on an i.i.d. split only.
+fn micro_suite(dir: &Path) -> PathBuf {
+    let scenario = short_scenario(dir);
+    let text = format!(
+        "name = \"micro\"\nscenario = {:?}\ncount = 16\n\n[[splits]]\nname = \"iid\"\n\
+         rule = \"build_hash\"\ntest_fraction = 0.5\n\n[[tasks]]\nname = \"detection\"\n\
+         kind = \"binary\"\nlabel = \"class\"\npositive = [\"rub_*\"]\nsplits = [\"iid\"]\n",
+        scenario.to_str().unwrap()
+    );
+    let path = dir.join("micro.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+/// Two clean builds (one and two worker threads) of the same suite give the
+/// same manifest, task and feature hashes: the suite's published identity.
+#[test]
+fn two_builds_of_a_suite_give_the_same_hashes() {
+    let dir = scratch_dir("benchmark_suite_twice");
+    let suite = micro_suite(&dir);
+    let mut hashes = Vec::new();
+    for jobs in ["1", "2"] {
+        let out = dir.join(format!("jobs{jobs}"));
+        let out_s = out.to_str().unwrap();
+        let o = harness(
+            &[
+                &"-m",
+                &"rubsim_bench",
+                &"build",
+                &suite,
+                &"--out",
+                &out_s,
+                &"--jobs",
+                &jobs,
+            ],
+            &[],
+        );
+        assert!(o.status.success(), "build with --jobs {jobs}");
+        let s = json(&out.join("suite.json"));
+        let manifest = fs::read(out.join("data/manifest.jsonl")).unwrap();
+        assert_eq!(
+            s["manifest_sha256"],
+            rubsim::dataset::manifest::sha256_hex(&manifest)
+        );
+        hashes.push(["manifest_sha256", "tasks_sha256", "features_sha256"].map(|k| s[k].clone()));
+    }
+    println!("hashes {:?}", hashes[0]);
+    assert_eq!(hashes[0], hashes[1]);
+}
