@@ -5,12 +5,14 @@
 # editable so the checkout's code is what runs):
 #   tools/python_env.sh [VENV_DIR]     (default .venv)
 # then run tests with RUBSIM_PYTHON=VENV_DIR/bin/python (or keep .venv).
+# pip runs as `python -m pip`: a venv copied from elsewhere keeps pip
+# scripts whose first line names the original interpreter.
 # Versions are pinned to ones tested together here (Python 3.11). torch
 # (the benchmark's optional CNN baseline) is not installed: it is large.
 set -euo pipefail
 venv="${1:-.venv}"
 python3 -m venv "$venv"
-"$venv/bin/pip" install --quiet \
+"$venv/bin/python" -m pip install --quiet \
     mcap==1.6.0 \
     mcap-protobuf-support==0.6.0 \
     protobuf==7.37.0 \
@@ -24,6 +26,6 @@ python3 -m venv "$venv"
     contourpy==1.3.3 cycler==0.12.1 fonttools==4.69.1 kiwisolver==1.5.1 \
     packaging==26.4 pillow==13.0.0 pyparsing==3.3.3 python-dateutil==4.0.0 \
     setuptools==84.2.1
-"$venv/bin/pip" install --quiet --no-build-isolation --no-deps \
+"$venv/bin/python" -m pip install --quiet --no-build-isolation --no-deps \
     -e "$(dirname "$0")/../benchmarks/harness"
 echo "Python environment ready: $venv/bin/python"
