@@ -132,11 +132,13 @@ def _task_data(rows, task):
     return train, test
 
 
-def run(out, seed=0, names=None, log=print) -> dict:
-    """Writes OUT/predictions/NAME.csv for every baseline; returns
-    {name: path or the reason it was skipped}."""
+def run(out, names=None, log=print) -> dict:
+    """Writes OUT/predictions/NAME.csv for every baseline (models seeded by
+    the suite's ``[bootstrap] seed``); returns {name: path or the reason it
+    was skipped}."""
     out = Path(out)
     suite_json = load_built(out)
+    seed = suite_json["bootstrap"]["seed"]
     rows = tasks.read(out / "tasks.csv")
     table = data.read_feature_table(out / "features.csv")
     (out / "predictions").mkdir(exist_ok=True)

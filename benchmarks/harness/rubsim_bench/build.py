@@ -86,6 +86,7 @@ def build(suite: Suite, out, rubsim=None, jobs=None, log=print) -> dict:
     task_rows, skipped = tasks.freeze(suite, rows, int(info["identity"]["seed"]))
     (out / "tasks.csv").write_text(tasks.to_csv(task_rows), encoding="utf-8")
     manifest_sha = sha256_file(out / "data" / "manifest.jsonl")
+    kinds = _task_kinds(suite, task_rows)
     content = {
         "format": "rubsim-bench-suite/1",
         "suite": suite.name,
@@ -98,8 +99,8 @@ def build(suite: Suite, out, rubsim=None, jobs=None, log=print) -> dict:
         "manifest_matches_published": (manifest_sha == suite.manifest_sha256) if suite.manifest_sha256 else None,
         "tasks_sha256": sha256_file(out / "tasks.csv"),
         "features_sha256": sha256_file(out / "features.csv"),
-        "tasks": _task_kinds(suite, task_rows),
-        "counts": tasks.counts(task_rows),
+        "tasks": kinds,
+        "counts": tasks.counts(task_rows, {t: k["kind"] for t, k in kinds.items()}),
         "skipped_splits": skipped,
         "bootstrap": {"resamples": suite.bootstrap_resamples, "seed": suite.bootstrap_seed},
         "report": {"severity_label": suite.severity_label, "snr_parameter": suite.snr_parameter},

@@ -80,7 +80,7 @@ def _run(a) -> int:
     t0 = time.monotonic()
     content = build.build(suite.load(a.suite), a.out, a.rubsim, a.jobs)
     t1 = time.monotonic()
-    done = baselines.run(a.out, seed=content["bootstrap"]["seed"])
+    done = baselines.run(a.out)
     t2 = time.monotonic()
     result = audit.run(a.out)
     print(_audit_line(result))

@@ -81,12 +81,13 @@ def read(path) -> list:
         return [TaskRow(r["task"], r["id"], int(r["build"]), r["role"], r["target"]) for r in csv.DictReader(f)]
 
 
-def counts(rows) -> dict:
-    """task -> {"train": n, "test": n, "test_targets": {target: n}}."""
+def counts(rows, kinds) -> dict:
+    """task -> {"train": n, "test": n, "test_targets": {target: n}} (no
+    target counts for a regression task); ``kinds``: task -> kind."""
     out = {}
     for r in rows:
         c = out.setdefault(r.task, {"train": 0, "test": 0, "test_targets": Counter()})
         c[r.role] += 1
-        if r.role == "test":
+        if r.role == "test" and kinds[r.task] != "regression":
             c["test_targets"][r.target] += 1
     return {k: {**v, "test_targets": dict(sorted(v["test_targets"].items()))} for k, v in out.items()}
