@@ -13,7 +13,7 @@ A field above ``THRESHOLD`` is a warning and the audit fails.
 
 A field without information gives 0.5 ± σ, σ = sqrt((n1 + n0 + 1) / (12
 n1 n0)) (the AUC's standard deviation under no association, printed with
-each view): about 0.02 for 720 recordings split evenly, 0.04 at 200 — but
+each view): 0.024 for 600 recordings split evenly, 0.04 at 200 — but
 per-build fields (sensor realisations) count each build twice, so their
 spread is about √2 larger.
 """

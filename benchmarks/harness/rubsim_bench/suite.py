@@ -6,7 +6,7 @@ manifest when the suite is built (``tasks.freeze``). Format (TOML)::
 
     name = "rubsim-rub-v1"
     scenario = "../scenarios/default.toml"   # relative to the suite file
-    count = 720                              # recordings
+    count = 600                              # recordings
     manifest_sha256 = "…"                    # published hash of the built manifest (optional)
 
     [bootstrap]                              # confidence intervals
@@ -101,9 +101,6 @@ class Suite:
     severity_label: str = "severity_grade"  # [report]: breakdown of binary tasks' AUC
     snr_parameter: str = ""  # [report]: parameter glob of the noise breakdown
     audit_parameters: tuple = ("operating.speed_rpm", "operating.ratio")  # [audit]
-
-    def split(self, name) -> SplitRule:
-        return next(s for s in self.splits if s.name == name)
 
 
 def _need(table, key, kind, where):
