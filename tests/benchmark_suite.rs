@@ -84,7 +84,12 @@ fn tiny_suite_builds_scores_and_passes_the_harness_tests() {
     let scores = json(&out.join("report/scores.json"));
     let tasks = suite_json["tasks"].as_object().unwrap();
     assert!(tasks.contains_key("detection/iid") && tasks.contains_key("incursion_depth/iid"));
-    assert!(suite_json["skipped_splits"]["unseen_engine"].is_string());
+    // Skipped while the scenario draws no structural parameter per build;
+    // a task of it once it does.
+    match suite_json["skipped_splits"]["unseen_engine"].as_str() {
+        Some(reason) => assert!(reason.contains("structure.*"), "{reason}"),
+        None => assert!(tasks.contains_key("detection/unseen_engine")),
+    }
     for (baseline, binary_only) in [
         ("rms", true),
         ("impact_band", true),
