@@ -91,10 +91,11 @@ fn summary_lists_label_channels_and_durations() {
         .find(|c| c.topic == "/truth/force_x")
         .unwrap();
     assert_eq!((force.unit.as_str(), force.count), ("N", 24_691));
-    // accel + truth each with a preview, 2 tach, 2 speeds, events, state
+    // accel + truth each with an envelope, 2 tach, 2 speeds, events, log,
+    // state, contact
     assert_eq!(
         s.channels.len(),
-        2 * (rec.accel.len() + rec.truth.len()) + 6
+        2 * (rec.accel.len() + rec.truth.len()) + 8
     );
     let total: u64 = s.channels.iter().map(|c| c.messages).sum();
     assert_eq!(total, s.message_count);

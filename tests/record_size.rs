@@ -44,18 +44,34 @@ fn two_second_recording_size() {
         "file {size} B is over twice the raw samples"
     );
 
-    // What the per-sample preview costs: the same data at other preview rates.
-    for preview_rate_hz in [2000.0, 1.0] {
-        let opts = WriteOptions {
-            preview_rate_hz,
-            ..WriteOptions::default()
-        };
-        let other = dir.join(format!("preview_{preview_rate_hz}.mcap"));
+    // What the envelopes and per-sample messages cost: the same data at
+    // other envelope rates, and with every sample as a message.
+    for (name, opts) in [
+        (
+            "envelope at 2 kHz",
+            WriteOptions {
+                envelope_rate_hz: 2000.0,
+                ..WriteOptions::default()
+            },
+        ),
+        (
+            "envelope at 1 Hz",
+            WriteOptions {
+                envelope_rate_hz: 1.0,
+                ..WriteOptions::default()
+            },
+        ),
+        (
+            "per-sample messages",
+            WriteOptions {
+                per_sample: true,
+                ..WriteOptions::default()
+            },
+        ),
+    ] {
+        let other = dir.join(format!("{name}.mcap"));
         record::write_with(&other, &rec, &opts).unwrap();
         let size = fs::metadata(&other).unwrap().len();
-        println!(
-            "  with preview at {preview_rate_hz} Hz: {size} B ({:.2} MB)",
-            size as f64 / 1e6
-        );
+        println!("  with {name}: {size} B ({:.2} MB)", size as f64 / 1e6);
     }
 }

@@ -5,10 +5,11 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use super::emit;
-use crate::dataset::{DatasetScenario, Layout, record_to};
+use crate::dataset::DatasetScenario;
 use crate::features::peaks::strongest_lines;
 use crate::features::spectrum::Spectrum;
 use crate::features::window::Window;
+use crate::record::WriteOptions;
 
 #[derive(Debug, clap::Args)]
 pub struct RecordArgs {
@@ -25,6 +26,10 @@ pub struct RecordArgs {
     /// truth sidecar.
     #[arg(long)]
     with_truth: bool,
+    /// Also write every sample as its own message (`<signal>/sample`), for
+    /// plot panels at full rate; ~36 bytes per sample, so for short runs.
+    #[arg(long)]
+    per_sample: bool,
 }
 
 #[derive(Debug, clap::Args)]
@@ -52,12 +57,16 @@ pub fn record(a: RecordArgs) -> anyhow::Result<()> {
             dir.display()
         );
     }
-    let layout = if a.with_truth {
-        Layout::WithTruth
-    } else {
-        Layout::Split
+    let rec = crate::dataset::record(&scenario, a.index)?;
+    let opts = WriteOptions {
+        per_sample: a.per_sample,
+        ..WriteOptions::default()
     };
-    let rec = record_to(&scenario, a.index, &a.out, layout)?;
+    if a.with_truth {
+        crate::record::write_with(&a.out, &rec, &opts)?;
+    } else {
+        crate::record::write_split(&a.out, &rec, &opts)?;
+    }
     emit(&format!(
         "{}: index {} class {} severity {} ({} contact events); wrote {}\n",
         scenario.file.name,

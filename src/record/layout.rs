@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 
 /// Version of this layout, stored in the `rubsim.format` metadata record.
 /// 2: the `content` of a file (complete, or a measured recording with its
-/// truth sidecar) and the `rubsim.recording` record.
-pub const FORMAT_VERSION: &str = "2";
+/// truth sidecar) and the `rubsim.recording` record. 3: min/max/RMS
+/// envelopes instead of low-passed previews, optional per-sample topics,
+/// `/rub/log` (`foxglove.Log`) and `/rub/contact`.
+pub const FORMAT_VERSION: &str = "3";
 
 /// Metadata record: facts about the recording that do not depend on its
 /// class (dataset, index, build, blade count, rubsim version): what an
@@ -93,10 +95,10 @@ pub mod key {
     pub const COUNT: &str = "count";
     /// Samples per block message (block channels only).
     pub const BLOCK_SAMPLES: &str = "block_samples";
-    /// Topic of the full-rate signal a preview was derived from.
+    /// Topic an envelope, per-sample or contact channel was derived from.
     pub const SOURCE_TOPIC: &str = "source_topic";
-    /// How a preview was derived from its source.
-    pub const FILTER: &str = "filter";
+    /// What one envelope or contact window holds.
+    pub const WINDOW: &str = "window";
     /// Prefix of the caller's sensor metadata keys (`sensor.position`, …).
     pub const SENSOR_PREFIX: &str = "sensor.";
 }
@@ -107,16 +109,22 @@ pub mod role {
     pub const ACCEL: &str = "accel";
     /// Ground-truth signal, full rate, blocks.
     pub const TRUTH: &str = "truth";
-    /// Low-passed per-sample preview of an accel or truth signal.
-    pub const PREVIEW: &str = "preview";
+    /// Min/max/RMS envelope of an accel or truth signal.
+    pub const ENVELOPE: &str = "envelope";
+    /// An accel or truth signal with one message per sample.
+    pub const SAMPLE: &str = "sample";
     /// Tachometer pulses of one spool.
     pub const TACH: &str = "tach";
     /// Rotor speed of one spool.
     pub const SPEED: &str = "speed";
     /// Rub contact episodes.
     pub const RUB_EVENTS: &str = "rub_events";
+    /// Rub contact episodes as `foxglove.Log` lines.
+    pub const RUB_LOG: &str = "rub_log";
     /// Contact flags in blocks.
     pub const RUB_STATE: &str = "rub_state";
+    /// Contact duty and flag per envelope window.
+    pub const RUB_CONTACT: &str = "rub_contact";
 }
 
 /// Topic of a full-rate signal: `/accel/<name>` or `/truth/<name>`.
@@ -124,9 +132,14 @@ pub fn signal_topic(role: &str, name: &str) -> String {
     format!("/{role}/{name}")
 }
 
-/// Topic of a signal's preview: `<source topic>/preview`.
-pub fn preview_topic(source_topic: &str) -> String {
-    format!("{source_topic}/preview")
+/// Topic of a signal's envelope: `<source topic>/envelope`.
+pub fn envelope_topic(source_topic: &str) -> String {
+    format!("{source_topic}/envelope")
+}
+
+/// Topic of a signal's per-sample messages: `<source topic>/sample`.
+pub fn sample_topic(source_topic: &str) -> String {
+    format!("{source_topic}/sample")
 }
 
 /// Topic of a spool's tach pulses: `/tach/<spool>`.
@@ -141,8 +154,12 @@ pub fn speed_topic(spool: &str) -> String {
 
 /// Topic of the rub events.
 pub const RUB_EVENTS_TOPIC: &str = "/rub/events";
+/// Topic of the rub events as `foxglove.Log` lines.
+pub const RUB_LOG_TOPIC: &str = "/rub/log";
 /// Topic of the rub contact state.
 pub const RUB_STATE_TOPIC: &str = "/rub/state";
+/// Topic of the contact state per envelope window.
+pub const RUB_CONTACT_TOPIC: &str = "/rub/contact";
 
 /// Log time in ns of sample `index` of a series at `rate_hz` that starts
 /// at `start_ns`, rounded to the nearest ns.

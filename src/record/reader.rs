@@ -26,8 +26,9 @@ enum Sink {
     Speed(usize),
     RubEvents,
     RubState,
-    /// Not read: a preview (derived from a signal, not part of the
-    /// recording) or a truth signal that was not asked for.
+    /// Not read: an envelope, per-sample, log or contact channel (derived
+    /// from another, not part of the recording) or a truth signal that was
+    /// not asked for.
     Skip,
 }
 
@@ -250,7 +251,7 @@ fn add_channel(
             rec.rub_state.sample_rate_hz = info.rate(path)?;
             Sink::RubState
         }
-        role::PREVIEW => Sink::Skip,
+        role::ENVELOPE | role::SAMPLE | role::RUB_LOG | role::RUB_CONTACT => Sink::Skip,
         other => {
             return Err(format_error(
                 path,

@@ -1,15 +1,16 @@
 //! What goes into a file: one stream (channel + its messages) per signal,
-//! preview, tach train, speed series, the rub events and the rub state.
+//! its envelope (and, on request, its per-sample messages), tach train,
+//! speed series, and the rub events, log lines, state and contact windows.
 //! Streams are listed in a fixed order, which is also their channel order.
 
 use std::collections::BTreeMap;
 
 use prost::{Message, Name};
 
+use super::envelope;
 use super::interleave::{Messages, Timed};
 use super::layout::{self, Content, key, role};
 use super::messages::{self as msg, KeyValuePair};
-use super::preview;
 use super::recording::{Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain};
 use super::writer::WriteOptions;
 
@@ -22,20 +23,24 @@ pub(crate) struct Stream<'a> {
 }
 
 /// The streams of `rec` a file of `content` holds, in channel order:
-/// measured — accel signals (each followed by its preview), tach, speeds;
-/// truth — truth signals (likewise), rub events, rub state; complete —
-/// accel, truth, tach, speeds, rub events, rub state.
+/// measured — accel signals (each followed by its envelope and, with
+/// [`WriteOptions::per_sample`], its per-sample stream), tach, speeds;
+/// truth — truth signals (likewise), rub events, rub log, rub state, rub
+/// contact; complete — accel, truth, tach, speeds, then the rub streams.
 pub(crate) fn streams<'a>(
     rec: &'a Recording,
-    opts: &WriteOptions,
+    opts: &'a WriteOptions,
     content: Content,
 ) -> Vec<Stream<'a>> {
     let start = rec.start_time_ns;
     let signals = |role: &'static str, group: &'a [Signal]| {
         group.iter().flat_map(move |s| {
             let block = block_stream(role, s, start, opts);
-            let preview = preview_stream(&block.topic, s, start, opts);
-            [block, preview]
+            let envelope = envelope_stream(&block.topic, s, start, opts);
+            let per_sample = (opts.per_sample).then(|| sample_stream(&block.topic, s, start));
+            [Some(block), Some(envelope), per_sample]
+                .into_iter()
+                .flatten()
         })
     };
     let mut out = Vec::new();
@@ -51,7 +56,9 @@ pub(crate) fn streams<'a>(
     }
     if content.has_truth() {
         out.push(events_stream(&rec.rub_events, start));
+        out.push(log_stream(&rec.rub_events, start));
         out.push(state_stream(&rec.rub_state, start, opts));
+        out.push(contact_stream(&rec.rub_state, start, opts));
     }
     out
 }
@@ -100,25 +107,53 @@ fn block_stream<'a>(role: &str, s: &'a Signal, start: u64, opts: &WriteOptions) 
     }
 }
 
-fn preview_stream<'a>(source: &str, s: &'a Signal, start: u64, opts: &WriteOptions) -> Stream<'a> {
-    let rate = preview::preview_rate(s.sample_rate_hz, opts.preview_rate_hz);
-    let count = preview::preview_len(s.samples.len(), s.sample_rate_hz, rate);
-    let values = preview::preview(&s.samples, s.sample_rate_hz, rate);
+fn envelope_stream<'a>(source: &str, s: &'a Signal, start: u64, opts: &WriteOptions) -> Stream<'a> {
+    let rate = envelope::envelope_rate(s.sample_rate_hz, opts.envelope_rate_hz);
+    let count = envelope::window_count(s.samples.len(), s.sample_rate_hz, rate);
+    let windows = envelope::envelope(&s.samples, s.sample_rate_hz, rate);
     Stream {
-        topic: layout::preview_topic(source),
-        schema: msg::Sample::full_name(),
+        topic: layout::envelope_topic(source),
+        schema: msg::Envelope::full_name(),
         metadata: metadata(&[
-            (key::ROLE, role::PREVIEW.to_owned()),
+            (key::ROLE, role::ENVELOPE.to_owned()),
             (key::NAME, s.name.clone()),
             (key::UNIT, s.unit.clone()),
             (key::SAMPLE_RATE_HZ, rate.to_string()),
             (key::COUNT, count.to_string()),
             (key::SOURCE_TOPIC, source.to_owned()),
-            (key::FILTER, preview::FILTER.to_owned()),
+            (key::WINDOW, envelope::WINDOW.to_owned()),
         ]),
-        messages: Box::new(values.enumerate().map(move |(k, value)| Timed {
+        messages: Box::new(windows.enumerate().map(move |(k, w)| {
+            Timed {
+                log_time_ns: layout::sample_time_ns(start, k, rate),
+                data: msg::Envelope {
+                    min: Some(w.min),
+                    max: Some(w.max),
+                    rms: Some(w.rms),
+                }
+                .encode_to_vec(),
+            }
+        })),
+    }
+}
+
+/// Every sample as its own message, for a plot panel at full rate.
+fn sample_stream<'a>(source: &str, s: &'a Signal, start: u64) -> Stream<'a> {
+    let rate = s.sample_rate_hz;
+    Stream {
+        topic: layout::sample_topic(source),
+        schema: msg::Sample::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::SAMPLE.to_owned()),
+            (key::NAME, s.name.clone()),
+            (key::UNIT, s.unit.clone()),
+            (key::SAMPLE_RATE_HZ, rate.to_string()),
+            (key::COUNT, s.samples.len().to_string()),
+            (key::SOURCE_TOPIC, source.to_owned()),
+        ]),
+        messages: Box::new(s.samples.iter().enumerate().map(move |(k, &value)| Timed {
             log_time_ns: layout::sample_time_ns(start, k, rate),
-            data: msg::Sample { value }.encode_to_vec(),
+            data: msg::Sample { value: Some(value) }.encode_to_vec(),
         })),
     }
 }
@@ -200,6 +235,51 @@ fn event_message(e: &RubEvent, start: u64) -> msg::RubEvent {
     }
 }
 
+/// One `foxglove.Log` line per contact episode, at its start, so a Log
+/// panel lists the contacts.
+fn log_stream(events: &[RubEvent], start: u64) -> Stream<'_> {
+    Stream {
+        topic: layout::RUB_LOG_TOPIC.to_owned(),
+        schema: msg::Log::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::RUB_LOG.to_owned()),
+            (key::UNIT, "s, N, m".to_owned()),
+            (key::COUNT, events.len().to_string()),
+        ]),
+        messages: Box::new(events.iter().map(move |e| {
+            let log_time_ns = layout::seconds_to_ns(start, e.start_s);
+            Timed {
+                log_time_ns,
+                data: msg::Log {
+                    timestamp: Some(timestamp(log_time_ns)),
+                    level: msg::Level::Warning as i32,
+                    message: log_line(e),
+                    name: LOG_NAME.to_owned(),
+                    file: String::new(),
+                    line: 0,
+                }
+                .encode_to_vec(),
+            }
+        })),
+    }
+}
+
+/// The `name` of every rub log line.
+const LOG_NAME: &str = "rubsim.rub";
+
+/// `blade 3 in contact 0.412345–0.412678 s (333 µs): peak force 1.234e2 N, penetration 1.500e-5 m`.
+fn log_line(e: &RubEvent) -> String {
+    format!(
+        "blade {} in contact {:.6}-{:.6} s ({:.0} us): peak force {:.3e} N, penetration {:.3e} m",
+        e.blade,
+        e.start_s,
+        e.end_s,
+        (e.end_s - e.start_s) * 1e6,
+        e.peak_force_n,
+        e.peak_penetration_m
+    )
+}
+
 fn timestamp(ns: u64) -> prost_types::Timestamp {
     prost_types::Timestamp {
         seconds: (ns / 1_000_000_000) as i64,
@@ -233,6 +313,44 @@ fn state_stream<'a>(s: &'a RubState, start: u64, opts: &WriteOptions) -> Stream<
                             first_sample: first as u64,
                             in_contact: chunk.iter().map(|&c| u8::from(c)).collect(),
                             duty: touching as f32 / chunk.len() as f32,
+                        }
+                        .encode_to_vec(),
+                    }
+                }),
+        ),
+    }
+}
+
+/// The contact state per envelope window: duty fraction and any-contact
+/// flag as floats, which a plot panel draws against time.
+fn contact_stream<'a>(s: &'a RubState, start: u64, opts: &WriteOptions) -> Stream<'a> {
+    let rate = envelope::envelope_rate(s.sample_rate_hz, opts.envelope_rate_hz);
+    let n = s.in_contact.len();
+    Stream {
+        topic: layout::RUB_CONTACT_TOPIC.to_owned(),
+        schema: msg::ContactWindow::full_name(),
+        metadata: metadata(&[
+            (key::ROLE, role::RUB_CONTACT.to_owned()),
+            (key::UNIT, "1".to_owned()),
+            (key::SAMPLE_RATE_HZ, rate.to_string()),
+            (
+                key::COUNT,
+                envelope::window_count(n, s.sample_rate_hz, rate).to_string(),
+            ),
+            (key::SOURCE_TOPIC, layout::RUB_STATE_TOPIC.to_owned()),
+            (key::WINDOW, envelope::WINDOW.to_owned()),
+        ]),
+        messages: Box::new(
+            envelope::windows(n, s.sample_rate_hz, rate)
+                .enumerate()
+                .map(move |(k, r)| {
+                    let flags = &s.in_contact[r];
+                    let touching = flags.iter().filter(|&&c| c).count();
+                    Timed {
+                        log_time_ns: layout::sample_time_ns(start, k, rate),
+                        data: msg::ContactWindow {
+                            duty: Some(touching as f32 / flags.len() as f32),
+                            contact: Some(if touching > 0 { 1.0 } else { 0.0 }),
                         }
                         .encode_to_vec(),
                     }

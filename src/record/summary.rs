@@ -40,7 +40,7 @@ pub struct RecordingSummary {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelSummary {
     pub topic: String,
-    /// `accel`, `truth`, `preview`, `tach`, `speed`, `rub_events` or `rub_state`.
+    /// One of the [`super::layout::role`] names.
     pub role: String,
     /// Signal or spool name; empty for the rub channels.
     pub name: String,

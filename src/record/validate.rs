@@ -9,7 +9,7 @@ use super::writer::WriteOptions;
 /// The first broken rule, in words, or `Ok`.
 pub(crate) fn validate(rec: &Recording, opts: &WriteOptions) -> Result<(), String> {
     positive("block_duration_s", opts.block_duration_s)?;
-    positive("preview_rate_hz", opts.preview_rate_hz)?;
+    positive("envelope_rate_hz", opts.envelope_rate_hz)?;
     signals("accel", &rec.accel)?;
     signals("truth", &rec.truth)?;
     unique_names("tach spool", rec.tach.iter().map(|t| t.spool.as_str()))?;

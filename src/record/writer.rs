@@ -28,15 +28,21 @@ use super::{RecordError, Recording};
 pub struct WriteOptions {
     /// Duration of one block message in s (0.01 s = 256 samples at 25.6 kHz).
     pub block_duration_s: f64,
-    /// Rate of the per-sample preview channels in Hz.
-    pub preview_rate_hz: f64,
+    /// Rate of the envelope (and contact) windows in Hz.
+    pub envelope_rate_hz: f64,
+    /// Also write every accel and truth sample as its own message
+    /// (`<signal topic>/sample`): full rate in any plot panel, ~36 bytes
+    /// per sample (7.4 MB per 2 s of four 25.6 kHz channels); for short
+    /// recordings.
+    pub per_sample: bool,
 }
 
 impl Default for WriteOptions {
     fn default() -> Self {
         Self {
             block_duration_s: 0.01,
-            preview_rate_hz: 1000.0,
+            envelope_rate_hz: 1000.0,
+            per_sample: false,
         }
     }
 }
@@ -113,7 +119,7 @@ fn write_messages<W: std::io::Write + std::io::Seek>(
     let mut channels = Vec::new();
     let mut sources = Vec::new();
     for stream in streams(rec, opts, content) {
-        let schema = writer.add_schema(&stream.schema, SCHEMA_ENCODING, &descriptors)?;
+        let schema = writer.add_schema(&stream.schema, SCHEMA_ENCODING, descriptors)?;
         let channel =
             writer.add_channel(schema, &stream.topic, MESSAGE_ENCODING, &stream.metadata)?;
         channels.push(channel);
@@ -150,7 +156,8 @@ fn write_records<W: std::io::Write + std::io::Seek>(
         ("content", content.name().to_owned()),
         ("start_time_ns", rec.start_time_ns.to_string()),
         ("block_duration_s", opts.block_duration_s.to_string()),
-        ("preview_rate_hz", opts.preview_rate_hz.to_string()),
+        ("envelope_rate_hz", opts.envelope_rate_hz.to_string()),
+        ("per_sample", opts.per_sample.to_string()),
         ("rubsim_version", env!("CARGO_PKG_VERSION").to_owned()),
     ];
     let mut records: Vec<(&str, BTreeMap<String, String>)> = vec![(
