@@ -1,4 +1,4 @@
-//! The Python loader (`tools/rubsim_dataset.py`) reads a generated dataset
+//! The Python loader (`python -m rubsim.dataset`, the package in `python/`) reads a generated dataset
 //! and its float32 arrays equal the Rust reader's bit for bit; its windows
 //! stay inside files and its split filter follows the manifest. Needs the
 //! environment of `tools/python_env.sh` at `$RUBSIM_PYTHON` or
@@ -16,16 +16,15 @@ use dataset_support::{generate, manifest, scratch_dir, short_scenario};
 use rubsim::dataset::manifest::sha256_hex;
 
 fn loader(dir: &Path, extra: &[&str]) -> String {
-    let tool = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/rubsim_dataset.py");
     let o = Command::new(python())
-        .arg(tool)
+        .args(["-m", "rubsim.dataset"])
         .arg(dir)
         .args(extra)
         .output()
         .unwrap();
     let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
     println!("{stdout}{}", String::from_utf8_lossy(&o.stderr));
-    assert!(o.status.success(), "rubsim_dataset.py failed");
+    assert!(o.status.success(), "python -m rubsim.dataset failed");
     stdout
 }
 

@@ -1,16 +1,29 @@
 #!/usr/bin/env bash
-# Creates the Python environment of the independent-reader test
-# (tests/record_python.rs) and tools/validate_mcap.py:
+# Creates the Python environment of the tests and tools: the rubsim package
+# (python/, editable) with every optional part, the independent readers the
+# tests compare against (mcap, mcap-protobuf-support, pymcap-cli, the
+# official foxglove schemas) and pytest:
 #   tools/python_env.sh [VENV_DIR]     (default .venv)
 # then run tests with RUBSIM_PYTHON=VENV_DIR/bin/python (or keep .venv).
-# Versions are pinned to ones tested together here (Python 3.11).
+# Versions are pinned to ones tested together here (Python 3.11). torch is
+# not installed (rubsim.torch is a thin wrapper; install torch to use it).
 set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
 venv="${1:-.venv}"
+# pip through the venv's python: a copied venv's pip script may point at its original
 python3 -m venv "$venv"
-"$venv/bin/pip" install --quiet \
+"$venv/bin/python" -m pip install --quiet \
     mcap==1.6.0 \
     mcap-protobuf-support==0.6.0 \
     protobuf==7.37.0 \
     pymcap-cli==0.34.0 \
-    numpy==2.4.6
+    numpy==2.4.6 \
+    zstandard==0.26.0 \
+    pyarrow==26.0.1 \
+    pandas==3.1.2 \
+    datasets==5.2.0 \
+    rerun-sdk==0.46.1 \
+    foxglove-schemas-protobuf==0.4.0 \
+    pytest==9.2.0
+"$venv/bin/python" -m pip install --quiet --no-deps -e "$root/python"
 echo "Python environment ready: $venv/bin/python"

@@ -5,7 +5,7 @@ For each FILE (a complete recording, or a measured one: its truth sidecar
 FILE.truth.mcap, if there, is validated with it):
   1. reads each file end to end with mcap's NonSeekingReader(validate_crcs=True),
      decoding every protobuf message with mcap_protobuf's DecoderFactory
-     (via rubsim_mcap.load_file), and checks that log times never decrease in
+     (via rubsim.reference.load_file, from the package in python/), and checks that log times never decrease in
      file order and that every channel holds the count its metadata declares;
   2. runs `pymcap-cli doctor --strict-message-order --format jsonl` on each
      file and fails on any error or warning finding (info findings are printed);
@@ -30,9 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-sys.dont_write_bytecode = True  # leave no __pycache__ in tools/
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import rubsim_mcap  # noqa: E402
+from rubsim import reference
 
 
 def main() -> int:
@@ -53,7 +51,7 @@ def main() -> int:
 def validate(path: Path, out) -> list:
     problems = []
     counts = {}
-    sidecar = Path(rubsim_mcap.truth_path(path))
+    sidecar = Path(reference.truth_path(path))
     files = [path] + ([sidecar] if sidecar.exists() else [])
     for f in files:
         last = {"time": 0, "topic": None}
@@ -65,12 +63,12 @@ def validate(path: Path, out) -> list:
             last["time"], last["topic"] = log_time, topic
 
         try:
-            rubsim_mcap.load_file(f, validate_crcs=True, on_message=on_message)
+            reference.load_file(f, validate_crcs=True, on_message=on_message)
         except Exception as exc:  # any reader failure is a validation failure
             return [f"reading {f.name}: {type(exc).__name__}: {exc}"]
         problems += doctor(f)
     try:
-        rec = rubsim_mcap.load(path)
+        rec = reference.load(path)
     except Exception as exc:
         return [f"reading: {type(exc).__name__}: {exc}"]
     if out is not None:

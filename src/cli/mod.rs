@@ -4,6 +4,7 @@ mod bench;
 mod campbell;
 mod features;
 mod generate;
+mod inspect;
 mod modes;
 mod record;
 mod simulate;
@@ -35,8 +36,8 @@ enum Command {
     Simulate(simulate::Args),
     /// One draw of a dataset scenario as a labelled MCAP recording.
     Record(record::RecordArgs),
-    /// Label, parameters, channels and strongest lines of a recording.
-    Inspect(record::InspectArgs),
+    /// Label, topics, chunks and strongest lines of a recording (text or JSON).
+    Inspect(inspect::Args),
     /// Feature table (CSV + column JSON) of a recording or a folder of them.
     Features(features::Args),
     /// Many recordings of a dataset scenario: parallel, resumable, sharded.
@@ -55,7 +56,7 @@ impl Cli {
             Command::Campbell(a) => campbell::run(a),
             Command::Simulate(a) => simulate::run(a),
             Command::Record(a) => record::record(a),
-            Command::Inspect(a) => record::inspect(a),
+            Command::Inspect(a) => inspect::run(a),
             Command::Features(a) => features::run(a),
             Command::Generate(a) => generate::generate_cmd(a),
             Command::Merge(a) => generate::merge_cmd(a),

@@ -56,5 +56,5 @@ pub use reader::{Signals, read, read_signals};
 pub use recording::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
 };
-pub use summary::{ChannelSummary, RecordingSummary, summary};
+pub use summary::{ChannelSummary, ChunkSummary, RecordingSummary, summary};
 pub use writer::{WriteOptions, write, write_split, write_with};

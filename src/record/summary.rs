@@ -34,10 +34,25 @@ pub struct RecordingSummary {
     pub message_count: u64,
     /// File size in bytes.
     pub file_bytes: u64,
+    /// The chunks holding the messages.
+    pub chunks: ChunkSummary,
+}
+
+/// The chunks of a file, from its chunk indexes.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize)]
+pub struct ChunkSummary {
+    /// Number of chunks.
+    pub count: usize,
+    /// Each compression used, once, in file order (`""`: none).
+    pub compressions: Vec<String>,
+    /// Bytes of the chunks' records as stored.
+    pub stored_bytes: u64,
+    /// Bytes of the chunks' records uncompressed.
+    pub uncompressed_bytes: u64,
 }
 
 /// One channel of a [`RecordingSummary`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ChannelSummary {
     pub topic: String,
     /// One of the [`super::layout::role`] names.
@@ -83,6 +98,15 @@ pub fn summary(path: &Path) -> Result<RecordingSummary, RecordError> {
         .collect::<McapResult<_>>()
         .map_err(mcap_error)?;
     let records = FileRecords::new(path, metadata)?;
+    let mut chunks = ChunkSummary::default();
+    for c in &summary.chunk_indexes {
+        chunks.count += 1;
+        chunks.stored_bytes += c.compressed_size;
+        chunks.uncompressed_bytes += c.uncompressed_size;
+        if !chunks.compressions.contains(&c.compression) {
+            chunks.compressions.push(c.compression.clone());
+        }
+    }
     let stats = summary.stats.unwrap_or_default();
     let mut channels: Vec<_> = summary.channels.values().collect();
     channels.sort_by_key(|c| c.id);
@@ -110,6 +134,7 @@ pub fn summary(path: &Path) -> Result<RecordingSummary, RecordError> {
         channels,
         message_count: stats.message_count,
         file_bytes,
+        chunks,
     })
 }
 

@@ -1,10 +1,16 @@
-"""Load one rubsim MCAP recording (format version 2) into numpy arrays.
+"""The reference reader: one rubsim MCAP recording (format version 3) read
+whole with the ``mcap`` library, every message decoded by
+``mcap-protobuf-support`` from the descriptors embedded in the file.
+
+It checks what the fast reader (``rubsim.recording``) skips: chunk and
+data-section CRCs, every message of every topic, log-time order
+(``tools/validate_mcap.py``). Slow (every message is decoded); use
+``rubsim.Recording`` to load data.
 
 A recording is one complete file, or a measured file (accelerometers,
 tachometers, speeds; ``NAME.mcap``) with its truth sidecar
 (``NAME.truth.mcap``: truth signals, rub events and state, label,
 parameters, scenario); ``load`` reads the sidecar too when it is there.
-Needs only numpy, mcap and mcap-protobuf-support (see tools/python_env.sh).
 Messages are read in one pass in file order with the protobuf decoder; the
 label, parameters and scenario come from the metadata records and the
 ``scenario.json`` attachment. Samples come back bit-exact as float32 (the
@@ -13,7 +19,7 @@ Units: accelerations m/s^2, forces N, times s, speeds rpm (every signal's
 unit is also in ``Signal.unit``). Time 0 is ``start_time_ns`` (ns since the
 Unix epoch).
 
-    rec = rubsim_mcap.load("run.mcap")
+    rec = rubsim.reference.load("run.mcap")
     x = rec.accel["a1"].samples          # np.float32 array
     y = rec.label["class"]
 """
@@ -29,9 +35,8 @@ import numpy as np
 from mcap.reader import NonSeekingReader, SeekingReader
 from mcap_protobuf.decoder import DecoderFactory
 
-FORMAT_VERSION = "2"
+FORMAT_VERSION = "3"
 SENSOR_PREFIX = "sensor."
-SIGNAL_ROLES = ("accel", "truth", "preview")
 
 
 @dataclass
@@ -52,11 +57,14 @@ class Recording:
     start_time_ns: int
     accel: dict  # name -> Signal (m/s^2)
     truth: dict  # name -> Signal (clean acceleration m/s^2, force N, ...)
-    previews: dict  # source topic -> Signal (low-passed, one sample per message)
+    envelopes: dict  # source topic -> Signal of float32 (windows, 3): min, max, RMS
+    per_sample: dict  # source topic -> Signal of float32 (per-sample messages, if written)
     tach: dict  # spool -> float64 pulse times, s
     speeds: dict  # spool -> Signal of float64 rpm
     rub_events: list  # dicts: start_s, end_s, blade, peak_force_n, peak_penetration_m
+    rub_log: list  # (log time ns, foxglove.Log message) per contact
     rub_state: Signal  # uint8 0/1 per sample, unit "1"
+    rub_contact: Signal  # float32 (windows, 2): duty, any-contact flag
     info: dict  # the rubsim.recording record: dataset, index, build, blades, ...
     label: dict  # empty for a measured file without its sidecar
     parameters: dict
@@ -91,8 +99,10 @@ def load(
         if truth.content != "truth" or truth.start_time_ns != rec.start_time_ns:
             raise ValueError(f"{sidecar}: not the truth sidecar of {path}")
         rec.truth, rec.rub_events, rec.rub_state = truth.truth, truth.rub_events, truth.rub_state
+        rec.rub_log, rec.rub_contact = truth.rub_log, truth.rub_contact
         rec.label, rec.parameters, rec.scenario = truth.label, truth.parameters, truth.scenario
-        rec.previews.update(truth.previews)
+        rec.envelopes.update(truth.envelopes)
+        rec.per_sample.update(truth.per_sample)
         rec.channels.update(truth.channels)
     return rec
 
@@ -124,17 +134,20 @@ def load_file(path, validate_crcs: bool = False, on_message=None) -> Recording:
         for _schema, channel, message, decoded in reader.iter_decoded_messages(log_time_order=False):
             if on_message is not None:
                 on_message(channel.topic, message.log_time)
-            parts[channel.topic].append(decoded)
+            parts[channel.topic].append((message.log_time, decoded))
 
     rec = Recording(
         start_time_ns=int(fmt["start_time_ns"]),
         accel={},
         truth={},
-        previews={},
+        envelopes={},
+        per_sample={},
         tach={},
         speeds={},
         rub_events=[],
+        rub_log=[],
         rub_state=Signal("rub_state", "1", 0.0, np.zeros(0, np.uint8)),
+        rub_contact=Signal("rub_contact", "1", 0.0, np.zeros((0, 2), np.float32)),
         info=records.get("rubsim.recording", {}),
         label=records.get("rubsim.label", {}),
         parameters=records.get("rubsim.parameters", {}),
@@ -148,13 +161,18 @@ def load_file(path, validate_crcs: bool = False, on_message=None) -> Recording:
     return rec
 
 
-def _add_channel(rec: Recording, topic: str, meta: dict, messages: list, path) -> None:
+def _add_channel(rec: Recording, topic: str, meta: dict, timed: list, path) -> None:
     role = meta["role"]
     count = int(meta["count"])
+    messages = [m for _t, m in timed]
     if role in ("accel", "truth", "rub_state"):
         values = _blocks(messages, np.uint8 if role == "rub_state" else np.float32, topic, path)
-    elif role == "preview":
+    elif role == "envelope":
+        values = np.array([(m.min, m.max, m.rms) for m in messages], dtype=np.float32).reshape(-1, 3)
+    elif role == "sample":
         values = np.array([m.value for m in messages], dtype=np.float32)
+    elif role == "rub_contact":
+        values = np.array([(m.duty, m.contact) for m in messages], dtype=np.float32).reshape(-1, 2)
     elif role == "tach":
         values = np.array([m.time_s for m in messages], dtype=np.float64)
     elif role == "speed":
@@ -170,6 +188,8 @@ def _add_channel(rec: Recording, topic: str, meta: dict, messages: list, path) -
             }
             for e in messages
         ]
+    elif role == "rub_log":
+        values = timed
     else:
         raise ValueError(f"{path}: {topic}: unknown role {role!r}")
     if len(values) != count:
@@ -182,14 +202,20 @@ def _add_channel(rec: Recording, topic: str, meta: dict, messages: list, path) -
         rec.accel[signal.name] = signal
     elif role == "truth":
         rec.truth[signal.name] = signal
-    elif role == "preview":
-        rec.previews[meta["source_topic"]] = signal
+    elif role == "envelope":
+        rec.envelopes[meta["source_topic"]] = signal
+    elif role == "sample":
+        rec.per_sample[meta["source_topic"]] = signal
     elif role == "tach":
         rec.tach[signal.name] = values
     elif role == "speed":
         rec.speeds[signal.name] = signal
     elif role == "rub_events":
         rec.rub_events = values
+    elif role == "rub_log":
+        rec.rub_log = values
+    elif role == "rub_contact":
+        rec.rub_contact = signal
     else:
         rec.rub_state = signal
 

@@ -1,0 +1,94 @@
+"""Converts a rubsim recording to a Rerun recording (``.rrd``) with a
+blueprint, so that the Rerun viewer opens it with every accelerometer at
+full rate on the ``time`` timeline, the rotor speeds, the contact state
+and force and the contact events.
+
+>>> to_rrd("rec_000005.mcap", "rec_000005.rrd")       # doctest: +SKIP
+
+Entities: ``/accel/<name>`` (m/s^2), ``/truth/<name>`` (clean m/s^2,
+force N), ``/speed/<spool>`` (rpm), ``/tach/<spool>`` (revolution count at
+each pulse), ``/rub/contact`` (0/1 per sample), ``/rub/events`` (one text
+log line per contact, at its start). The timeline ``time`` is absolute
+(ns since the Unix epoch), as in the MCAP. Needs ``rerun-sdk``. As a
+script: ``python -m rubsim.rerun FILE.mcap OUT.rrd``.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from .recording import Recording
+
+
+def _times(start_ns: int, n: int, rate_hz: float) -> np.ndarray:
+    """Log times in ns, rounded as the MCAP writer rounds them."""
+    return start_ns + np.round(np.arange(n) / rate_hz * 1e9).astype(np.int64)
+
+
+def _scalars(stream, entity, times_ns, values):
+    stream.send_columns(
+        entity,
+        indexes=[rr.TimeColumn("time", timestamp=times_ns.astype("datetime64[ns]"))],
+        columns=rr.Scalars.columns(scalars=np.asarray(values, np.float64)),
+    )
+
+
+def blueprint(truth: bool) -> rrb.Blueprint:
+    """Accelerometers on top; speeds, contact (with the truth) and events below."""
+    views = [rrb.TimeSeriesView(origin="/accel", name="accelerometers (m/s^2)")]
+    if truth:
+        views.append(rrb.TimeSeriesView(origin="/truth", name="truth (m/s^2, N)"))
+    lower = [rrb.TimeSeriesView(origin="/speed", name="rotor speed (rpm)")]
+    if truth:
+        lower += [rrb.TimeSeriesView(origin="/rub/contact", name="in contact (1)"),
+                  rrb.TextLogView(origin="/rub/events", name="contact events")]
+    return rrb.Blueprint(rrb.Vertical(*views, rrb.Horizontal(*lower)), collapse_panels=True)
+
+
+def to_rrd(path, out) -> None:
+    """Writes the recording at ``path`` (with its truth sidecar, if there) to ``out``."""
+    with Recording(path) as rec:
+        truth = rec.has_truth
+        stream = rr.RecordingStream("rubsim", recording_id=f"rubsim-{rec.info.get('index', path)}")
+        stream.save(out, default_blueprint=blueprint(truth))
+        start = rec.start_time_ns
+        for name, x in rec.accel().items():
+            rate = rec.sample_rate_hz(f"/accel/{name}")
+            _scalars(stream, f"/accel/{name}", _times(start, len(x), rate), x)
+        for spool, rpm in rec.speeds().items():
+            _scalars(stream, f"/speed/{spool}", _times(start, len(rpm), rec.sample_rate_hz(f"/speed/{spool}")), rpm)
+        for spool, pulses in rec.tach().items():
+            times = start + np.round(pulses * 1e9).astype(np.int64)
+            _scalars(stream, f"/tach/{spool}", times, np.arange(1, len(pulses) + 1))
+        if truth:
+            for name, x in rec.truth().items():
+                rate = rec.sample_rate_hz(f"/truth/{name}")
+                _scalars(stream, f"/truth/{name}", _times(start, len(x), rate), x)
+            state = rec.rub_state()
+            _scalars(stream, "/rub/contact", _times(start, len(state), rec.sample_rate_hz("/rub/state")), state)
+            events = rec.rub_events()
+            if len(events):
+                text = [
+                    f"blade {e['blade']} in contact {e['start_s']:.6f}-{e['end_s']:.6f} s: "
+                    f"peak force {e['peak_force_n']:.3e} N, penetration {e['peak_penetration_m']:.3e} m"
+                    for e in events
+                ]
+                stream.send_columns(
+                    "/rub/events",
+                    indexes=[rr.TimeColumn("time", timestamp=(start + np.round(events["start_s"] * 1e9)
+                                                              .astype(np.int64)).astype("datetime64[ns]"))],
+                    columns=rr.TextLog.columns(text=text, level=["WARN"] * len(text)),
+                )
+        stream.flush()
+        stream.disconnect()
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit("usage: python -m rubsim.rerun FILE.mcap OUT.rrd")
+    to_rrd(sys.argv[1], sys.argv[2])
+    print(f"wrote {sys.argv[2]}")
