@@ -70,12 +70,15 @@ assert list(t.dtype.names) == [c["name"] for c in cols], "header and sidecar dif
 for c in cols:
     assert {"name", "unit", "meaning", "type"} <= set(c), c
     kind = t.dtype[c["name"]].kind
-    assert (kind == "U") == (c["type"] == "text"), (c["name"], kind, c["type"])
+    # genfromtxt reads a column of empty fields (split, no manifest) as bool
+    empty = kind == "b" and c["name"] == "split" and not t["split"].any()
+    assert (kind == "U") == (c["type"] == "text") or empty, (c["name"], kind, c["type"])
 print("rows", t.shape[0])
 print("units", ";".join(c["name"] + "=" + c["unit"] for c in cols))
 for name in ["rms", "kurtosis", "impact_frequency", "psd_total_power", "order_inner_speed"]:
     print("value", name, ";".join(repr(float(v)) for v in t[name]))
 print("keys", ";".join(f"{f}|{c}|{k}|{s}" for f, c, k, s in zip(t["file_name"], t["channel"], t["class"], t["severity_grade"])))
+print("groups", ";".join(f"{s or ''}|{b}|{i}" for s, b, i in zip(t["split"], t["build"], t["index"])))
 "#;
 
 #[test]
@@ -117,6 +120,13 @@ fn numpy_reads_the_documented_columns_and_rusts_values() {
         })
         .collect();
     assert_eq!(line("keys"), keys.join(";"));
+    // No manifest beside the files: no split; build and index from the
+    // recording record (draw 0 of the default scenario: build 0).
+    assert_eq!(
+        (rec.info["build"].as_str(), rec.info["index"].as_str()),
+        ("0", "0")
+    );
+    assert_eq!(line("groups"), ["|0|0"; 8].join(";"));
     for name in [
         "rms",
         "kurtosis",
@@ -138,7 +148,7 @@ fn numpy_reads_the_documented_columns_and_rusts_values() {
         "file_name=",
         "window_start=s",
         "rms=m/s^2",
-        "psd_total_power=m/s^2^2",
+        "psd_total_power=(m/s^2)^2",
         "impact_frequency=Hz",
         "kurtosis=1",
     ] {
@@ -304,4 +314,55 @@ fn bad_inputs_are_named_and_leave_no_csv() {
         &not_csv,
         "ending in .csv",
     );
+}
+
+#[test]
+fn split_build_and_index_columns_follow_the_manifest() {
+    let dir = scratch_dir("features_cli_manifest");
+    let text = fs::read_to_string(root().join("scenarios/default.toml")).unwrap();
+    let short: Vec<String> = (text.lines())
+        .map(|l| match l {
+            l if l.starts_with("settle =") => "settle = 0.1".into(),
+            l if l.starts_with("duration =") => "duration = 0.25".into(),
+            l => l.into(),
+        })
+        .collect();
+    let scenario = dir.join("short.toml");
+    fs::write(&scenario, short.join("\n")).unwrap();
+    let data = dir.join("data");
+    let generate = Command::new(env!("CARGO_BIN_EXE_rubsim"))
+        .arg("generate")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(&data)
+        .args(["--count", "4", "--split-ratios", "0.5,0.5,0"])
+        .output()
+        .unwrap();
+    assert!(
+        generate.status.success(),
+        "{}",
+        String::from_utf8_lossy(&generate.stderr)
+    );
+    let csv = dir.join("features.csv");
+    let run = rubsim(&[data.as_os_str(), "--out".as_ref(), csv.as_os_str()]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let manifest = rubsim::dataset::manifest::read(&data).unwrap();
+    let table = fs::read_to_string(&csv).unwrap();
+    let mut lines = table.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[..4], ["file_name", "split", "build", "index"]);
+    let mut rows = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let row = manifest.iter().find(|r| r.file.path == f[0]).unwrap();
+        assert_eq!(f[1], row.split.name(), "{line}");
+        assert_eq!(f[2], row.build.to_string());
+        assert_eq!(f[3], row.index.to_string());
+        rows += 1;
+    }
+    assert_eq!(rows, 4 * 4, "4 recordings x 4 accelerometers");
 }

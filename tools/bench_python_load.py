@@ -21,7 +21,6 @@ import resource
 import subprocess
 import sys
 import time
-import tracemalloc
 
 import numpy as np
 
@@ -67,15 +66,15 @@ def child(which, directory, verify):
     import rubsim.reference  # noqa: F401  imports before the baseline
     from rubsim import Dataset  # noqa: F401
 
+    # Peak resident memory grown by the load (tracemalloc would slow the
+    # previous loader's many small protobuf objects several-fold).
     rss_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    tracemalloc.start()
     started = time.perf_counter()
     x, read = (previous if which == "previous" else lazy)(directory, verify)
     seconds = time.perf_counter() - started
-    _, peak = tracemalloc.get_traced_memory()
     rss_after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
     print(json.dumps({"which": which, "seconds": seconds, "array_bytes": x.nbytes,
-                      "traced_peak": peak, "rss_growth": rss_after - rss_before,
+                      "rss_growth": rss_after - rss_before,
                       "bytes_read": read[0] if read else None,
                       "file_bytes": read[1] if read else None,
                       "checksum": float(np.abs(x).sum(dtype=np.float64))}))
@@ -102,9 +101,8 @@ def main():
         t = sorted(r["seconds"] for r in rs)
         r = rs[0]
         line = (f"{which:8} {len(rs)} runs: median {t[len(t) // 2]:.3f} s (min {t[0]:.3f}, max {t[-1]:.3f}); "
-                f"arrays {r['array_bytes'] / 1e6:.1f} MB, traced peak {max(x['traced_peak'] for x in rs) / 1e6:.1f} MB "
-                f"({max(x['traced_peak'] for x in rs) / r['array_bytes']:.2f}x), "
-                f"RSS growth {max(x['rss_growth'] for x in rs) / 1e6:.1f} MB")
+                f"arrays {r['array_bytes'] / 1e6:.1f} MB, peak RSS growth {max(x['rss_growth'] for x in rs) / 1e6:.1f} MB "
+                f"({max(x['rss_growth'] for x in rs) / r['array_bytes']:.2f}x the arrays)")
         if r["bytes_read"] is not None:
             line += f"; read {r['bytes_read'] / 1e6:.1f} MB of {r['file_bytes'] / 1e6:.1f} MB opened"
         print(line)

@@ -1,6 +1,7 @@
 //! `rubsim features`: the feature table of one recording or a folder of
 //! them, rows in file-name, channel, window order, files in parallel.
 
+use std::collections::{BTreeSet, HashMap};
 use std::fs::File;
 use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
@@ -9,6 +10,7 @@ use anyhow::{Context as _, bail};
 use rayon::prelude::*;
 
 use super::emit;
+use crate::dataset::manifest::{self, MANIFEST};
 use crate::features::Settings;
 use crate::features::recording_rows::{FeatureRow, Windowing, rows};
 use crate::features::row_table::{check_same_columns, write_columns_json, write_csv};
@@ -141,13 +143,36 @@ pub(super) fn table(
     windowing: Option<Windowing>,
     settings: &Settings,
 ) -> anyhow::Result<Vec<FeatureRow>> {
+    let splits = splits(files)?;
     let per_file: Vec<Vec<FeatureRow>> = files
         .par_iter()
-        .map(|path| file_rows(path, windowing, settings))
+        .map(|path| {
+            let mut rows = file_rows(path, windowing, settings)?;
+            if let Some(split) = splits.get(path) {
+                rows.iter_mut().for_each(|r| r.key.split.clone_from(split));
+            }
+            Ok(rows)
+        })
         .collect::<anyhow::Result<_>>()?;
     let table: Vec<FeatureRow> = per_file.into_iter().flatten().collect();
     check_same_columns(&table).map_err(anyhow::Error::msg)?;
     Ok(table)
+}
+
+/// The split of every file that the manifest of its folder lists (folders
+/// without a `manifest.jsonl` give none).
+fn splits(files: &[PathBuf]) -> anyhow::Result<HashMap<PathBuf, String>> {
+    let folders: BTreeSet<&Path> = files.iter().filter_map(|f| f.parent()).collect();
+    let mut out = HashMap::new();
+    for folder in folders {
+        if !folder.join(MANIFEST).is_file() {
+            continue;
+        }
+        for row in manifest::read(folder)? {
+            out.insert(folder.join(&row.file.path), row.split.name().to_owned());
+        }
+    }
+    Ok(out)
 }
 
 fn file_rows(

@@ -193,7 +193,7 @@ fn push_spectrum(
     let psd = Psd::welch(signal, fs, &ctx.settings.welch)?;
     out.push(
         "psd_total_power",
-        format!("{unit}^2"),
+        crate::units::squared(unit),
         "integral of the Welch PSD (mean square)",
         psd.total_power(),
     );
@@ -299,7 +299,7 @@ fn push_envelope_and_impact(
         );
         out.push(
             format!("impact_k{k}_band_power"),
-            format!("{unit}^2"),
+            crate::units::squared(unit),
             format!(
                 "spectral power within {k} F_imp +- {} F_imp",
                 s.harmonic_band_fraction
@@ -382,7 +382,7 @@ fn push_sidebands(
             );
             out.push(
                 format!("{name}_power"),
-                format!("{unit}^2"),
+                crate::units::squared(unit),
                 format!("power in {what}"),
                 b.power,
             );

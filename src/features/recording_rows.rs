@@ -25,6 +25,12 @@ pub struct Windowing {
 pub struct RowKey {
     /// File name (no folder).
     pub file: String,
+    /// Dataset split (`train`, …) from the manifest; empty without one.
+    pub split: String,
+    /// Engine build (group id), from the recording record; empty if absent.
+    pub build: String,
+    /// Recording index in its dataset, from the recording record; empty if absent.
+    pub index: String,
     pub channel: String,
     /// Label `class` (healthy, rub_single_point, …).
     pub class: String,
@@ -83,6 +89,14 @@ fn label_or_empty(rec: &Recording, key: &str) -> String {
     rec.label.get(key).cloned().unwrap_or_default()
 }
 
+/// A fact of the measured file's `rubsim.recording` record, else of the
+/// label, else empty.
+fn info_or_label(rec: &Recording, key: &str) -> String {
+    (rec.info.get(key).or_else(|| rec.label.get(key)))
+        .cloned()
+        .unwrap_or_default()
+}
+
 /// Rows of every accelerometer channel of `rec` (named `file`), in channel
 /// order, then window order, analysed with `settings`.
 pub fn rows(
@@ -100,10 +114,14 @@ pub fn rows(
     };
     let class = label_or_empty(rec, "class");
     let severity_grade = label_or_empty(rec, "severity_grade");
+    let (build, index) = (info_or_label(rec, "build"), info_or_label(rec, "index"));
     let mut out = Vec::new();
     for signal in &rec.accel {
         let key = RowKey {
             file: file.to_owned(),
+            split: String::new(),
+            build: build.clone(),
+            index: index.clone(),
             channel: signal.name.clone(),
             class: class.clone(),
             severity_grade: severity_grade.clone(),

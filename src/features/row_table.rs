@@ -1,5 +1,5 @@
 //! The feature table of many recordings: CSV with the [`RowKey`] columns
-//! (file, channel, label, window) before the features, and its sidecar JSON
+//! (file, split, build, index, channel, label, window) before the features, and its sidecar JSON
 //! listing every column's name, unit, meaning and type ("text" or
 //! "number"). One header row of names; units live only in the sidecar, so
 //! `numpy.genfromtxt(names=True)` reads the file as it is (the file column
@@ -25,8 +25,26 @@ pub struct Column {
 }
 
 /// The key columns, in CSV order: (name, unit, type, meaning).
-const KEY_COLUMNS: [(&str, &str, &str, &str); 7] = [
+const KEY_COLUMNS: [(&str, &str, &str, &str); 10] = [
     ("file_name", "", "text", "recording file name (no folder)"),
+    (
+        "split",
+        "",
+        "text",
+        "dataset split (train, validation, test) from the folder's manifest; empty without one",
+    ),
+    (
+        "build",
+        "1",
+        "number",
+        "engine build (group id) from the recording record; empty if unknown",
+    ),
+    (
+        "index",
+        "1",
+        "number",
+        "recording index in its dataset, from the recording record; empty if unknown",
+    ),
     ("channel", "", "text", "accelerometer channel name"),
     ("class", "", "text", "label 'class' of the recording"),
     (
@@ -55,9 +73,12 @@ const KEY_COLUMNS: [(&str, &str, &str, &str); 7] = [
     ),
 ];
 
-fn key_values(k: &RowKey) -> [String; 7] {
+fn key_values(k: &RowKey) -> [String; 10] {
     [
         csv_field(&k.file),
+        csv_field(&k.split),
+        csv_field(&k.build),
+        csv_field(&k.index),
         csv_field(&k.channel),
         csv_field(&k.class),
         csv_field(&k.severity_grade),
