@@ -1,7 +1,7 @@
 """A minimal MCAP reader that reads only what it is asked for.
 
-It parses the summary section (schemas, channels, chunk indexes,
-statistics, metadata and attachment indexes) from the end of the file, and
+It parses the summary section (channels, chunk indexes, metadata and
+attachment indexes; schemas and statistics are skipped) from the end of the file, and
 reads messages of chosen channels through each chunk's message indexes:
 for an uncompressed chunk (rubsim's measured files) only the bytes of those
 messages are read; a compressed chunk (truth sidecars) is read and
@@ -16,11 +16,12 @@ import struct
 import zlib
 from dataclasses import dataclass, field
 
+import zstandard
+
 MAGIC = b"\x89MCAP0\r\n"
-OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE = 0x02, 0x03, 0x04, 0x05
-OP_CHUNK, OP_MESSAGE_INDEX, OP_CHUNK_INDEX = 0x06, 0x07, 0x08
-OP_ATTACHMENT, OP_ATTACHMENT_INDEX, OP_STATISTICS = 0x09, 0x0A, 0x0B
-OP_METADATA, OP_METADATA_INDEX = 0x0C, 0x0D
+OP_FOOTER, OP_CHANNEL, OP_MESSAGE, OP_CHUNK = 0x02, 0x04, 0x05, 0x06
+OP_MESSAGE_INDEX, OP_CHUNK_INDEX, OP_ATTACHMENT = 0x07, 0x08, 0x09
+OP_ATTACHMENT_INDEX, OP_METADATA, OP_METADATA_INDEX = 0x0A, 0x0C, 0x0D
 _FOOTER_LEN = 1 + 8 + 8 + 8 + 4
 # opcode, record length, channel id, sequence, log time, publish time
 _MESSAGE_HEAD = 1 + 8 + 2 + 4 + 8 + 8
@@ -83,14 +84,6 @@ class Channel:
 
 
 @dataclass
-class Schema:
-    id: int
-    name: str
-    encoding: str
-    data: bytes
-
-
-@dataclass
 class ChunkIndex:
     start_offset: int
     length: int
@@ -102,11 +95,8 @@ class ChunkIndex:
 
 @dataclass
 class Summary:
-    schemas: dict = field(default_factory=dict)  # id -> Schema
     channels: dict = field(default_factory=dict)  # id -> Channel
     chunks: list = field(default_factory=list)  # ChunkIndex, in file order
-    message_counts: dict = field(default_factory=dict)  # channel id -> count
-    message_count: int = 0
     metadata_indexes: list = field(default_factory=list)  # (offset, length, name)
     attachment_indexes: list = field(default_factory=list)  # (offset, length, name)
 
@@ -162,10 +152,7 @@ class McapFile:
             (length,) = _U64.unpack_from(section, pos + 1)
             c = _Cursor(section[pos + 9 : pos + 9 + length])
             pos += 9 + length
-            if op == OP_SCHEMA:
-                sid = c.u16()
-                s.schemas[sid] = Schema(sid, c.string(), c.string(), bytes(c.raw(c.u32())))
-            elif op == OP_CHANNEL:
+            if op == OP_CHANNEL:
                 cid, sid = c.u16(), c.u16()
                 s.channels[cid] = Channel(cid, sid, c.string(), c.string(), c.string_map())
             elif op == OP_CHUNK_INDEX:
@@ -177,13 +164,6 @@ class McapFile:
                     offsets[cid] = c.u64()
                 c.u64()  # message index length
                 s.chunks.append(ChunkIndex(start, length_, offsets, c.string(), c.u64(), c.u64()))
-            elif op == OP_STATISTICS:
-                s.message_count = c.u64()
-                c.u16(), c.u32(), c.u32(), c.u32(), c.u32(), c.u64(), c.u64()
-                map_end = c.u32() + c.pos
-                while c.pos < map_end:
-                    cid = c.u16()
-                    s.message_counts[cid] = c.u64()
             elif op == OP_METADATA_INDEX:
                 s.metadata_indexes.append((c.u64(), c.u64(), c.string()))
             elif op == OP_ATTACHMENT_INDEX:
@@ -211,6 +191,8 @@ class McapFile:
             if n != name:
                 continue
             record = self.read(offset, length)
+            if record[0] != OP_ATTACHMENT:
+                raise McapError(f"{self.path}: attachment index points at opcode {record[0]}")
             c = _Cursor(record, 9)
             c.u64(), c.u64(), c.string(), c.string()
             data = bytes(c.raw(c.u64()))
@@ -279,21 +261,16 @@ class McapFile:
 
     def _compressed(self, chunk, entries):
         record = self.read(chunk.start_offset, chunk.length)
+        if record[0] != OP_CHUNK:
+            raise McapError(f"{self.path}: chunk index points at opcode {record[0]}")
         c = _Cursor(record, 9)
         c.u64(), c.u64()
         usize, crc = c.u64(), c.u32()
         compression = c.string()
         data = c.raw(c.u64())
-        if compression == "zstd":
-            import zstandard
-
-            records = zstandard.ZstdDecompressor().decompress(bytes(data), max_output_size=usize)
-        elif compression == "lz4":
-            import lz4.frame
-
-            records = lz4.frame.decompress(bytes(data))
-        else:
+        if compression != "zstd":  # the only compression rubsim writes
             raise McapError(f"{self.path}: chunk compression {compression!r}")
+        records = zstandard.ZstdDecompressor().decompress(bytes(data), max_output_size=usize)
         if len(records) != usize or (crc and zlib.crc32(records) != crc):
             raise McapError(f"{self.path}: chunk at {chunk.start_offset}: CRC or size mismatch")
         for off, _cid in entries:

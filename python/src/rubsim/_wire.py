@@ -1,6 +1,6 @@
 """Decodes the rubsim protobuf messages straight from the wire format
 (protobuf encoding spec: varint, 64-bit, length-delimited and 32-bit
-fields), without a protobuf runtime: sample blocks become numpy arrays with
+fields), without a protobuf runtime: sample blocks go into numpy arrays with
 one copy. Field numbers and types follow ``proto/rubsim/recording.proto``;
 the independent check is ``rubsim.reference``, which decodes with the
 protobuf library and the descriptors embedded in the file.
@@ -9,8 +9,6 @@ protobuf library and the descriptors embedded in the file.
 from __future__ import annotations
 
 import struct
-
-import numpy as np
 
 VARINT, I64, LEN, I32 = 0, 1, 2, 5
 
@@ -64,11 +62,11 @@ def single(raw) -> float:
     return struct.unpack("<f", raw)[0]
 
 
-def block(buf, payload_field: int = 2):
-    """``(first_sample, payload bytes)`` of a SampleBlock (packed float32
-    samples) or RubStateBlock (one byte per flag)."""
+def block(buf):
+    """``(first_sample, payload bytes)`` of a SampleBlock (field 2: packed
+    float32 samples) or RubStateBlock (field 2: one byte per flag)."""
     f = fields(buf)
-    payload = f.get(payload_field, [])
+    payload = f.get(2, [])
     return _one(f, 1, 0), payload[0] if len(payload) == 1 else b"".join(payload)
 
 
@@ -88,8 +86,3 @@ def floats(buf, count: int) -> tuple:
     """The ``optional float`` fields 1..count of an Envelope, ContactWindow or Sample."""
     f = fields(buf)
     return tuple(single(_one(f, n, b"\0" * 4)) for n in range(1, count + 1))
-
-
-def concat(parts, dtype) -> np.ndarray:
-    """The payloads of consecutive blocks as one writable array (one copy)."""
-    return np.frombuffer(bytearray().join(parts), dtype=dtype) if parts else np.zeros(0, dtype)

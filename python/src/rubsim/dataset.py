@@ -123,15 +123,14 @@ class Dataset:
         out = None
         for k in range(len(self.rows)):
             with self.recording(k) as rec:
-                topics = [f"/accel/{c}" for c in channels]
-                counts = {rec._count(t) for t in topics}
+                counts = {rec.count(f"/accel/{c}") for c in channels}
                 if len(counts) != 1:
                     raise ValueError(f"{rec.path}: channels differ in length")
                 if out is None:
                     out = np.empty((len(self.rows), len(channels), counts.pop()), np.float32)
                 elif counts.pop() != out.shape[2]:
                     raise ValueError(f"{rec.path}: recordings differ in length")
-                rec._blocks_into(dict(zip(topics, out[k])), np.float32, 2)
+                rec.accel_into(out[k], channels)
         return out
 
     @property

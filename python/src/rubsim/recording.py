@@ -169,24 +169,26 @@ class Recording:
         return list(names)
 
     # -- arrays --------------------------------------------------------
-    def _count(self, topic) -> int:
+    def count(self, topic) -> int:
+        """The number of values (samples, pulses, events) of a topic."""
         return int(self._file_of(topic).by_topic[topic].metadata["count"])
 
-    def signal_into(self, topic: str, out: np.ndarray) -> None:
-        """Reads the float32 samples of a block topic (``/accel/<name>``,
-        ``/truth/<name>``) into ``out`` (its length must be the channel's
-        count); checks that blocks follow each other without gaps."""
-        self._blocks_into({topic: out}, np.float32, 2)
+    def accel_into(self, out: np.ndarray, names) -> None:
+        """Reads the accelerometers ``names`` into the rows of the float32
+        array ``out`` (len(names), samples): no intermediate copies."""
+        self._blocks_into({f"/accel/{n}": row for n, row in zip(self._names("accel", names), out)}, np.float32)
 
-    def _blocks_into(self, outs: dict, dtype, payload_field: int) -> None:
+    def _blocks_into(self, outs: dict, dtype) -> None:
+        """Fills each array of ``outs`` (topic -> array of its count) from
+        its block messages, checking that blocks follow without gaps."""
         f = self._file_of(next(iter(outs)))
         for t, out in outs.items():
-            if len(out) != self._count(t):
-                raise ValueError(f"{self.path}: {t}: {self._count(t)} values, array of {len(out)}")
+            if len(out) != self.count(t):
+                raise ValueError(f"{self.path}: {t}: {self.count(t)} values, array of {len(out)}")
         filled = dict.fromkeys(outs, 0)
         size = np.dtype(dtype).itemsize
         for topic, _time, data in f.messages(list(outs)):
-            first, payload = _wire.block(data, payload_field)
+            first, payload = _wire.block(data)
             n = len(payload) // size
             if first != filled[topic] or filled[topic] + n > len(outs[topic]):
                 raise ValueError(f"{self.path}: {topic}: block at sample {first}, expected {filled[topic]}")
@@ -198,9 +200,9 @@ class Recording:
 
     def _signals(self, role, names) -> dict:
         names = self._names(role, names)
-        outs = {f"/{role}/{n}": np.empty(self._count(f"/{role}/{n}"), np.float32) for n in names}
+        outs = {f"/{role}/{n}": np.empty(self.count(f"/{role}/{n}"), np.float32) for n in names}
         if outs:
-            self._blocks_into(outs, np.float32, 2)
+            self._blocks_into(outs, np.float32)
         return {n: outs[f"/{role}/{n}"] for n in names}
 
     def accel(self, names=None) -> dict:
@@ -218,8 +220,8 @@ class Recording:
     def _values(self, topic, decode, dtype) -> np.ndarray:
         f = self._file_of(topic)
         values = np.array([decode(d) for _t, _lt, d in f.messages([topic])], dtype)
-        if len(values) != self._count(topic):
-            raise ValueError(f"{self.path}: {topic}: {len(values)} values, metadata says {self._count(topic)}")
+        if len(values) != self.count(topic):
+            raise ValueError(f"{self.path}: {topic}: {len(values)} values, metadata says {self.count(topic)}")
         return values
 
     def tach(self) -> dict:
@@ -237,13 +239,13 @@ class Recording:
 
     def rub_state(self) -> np.ndarray:
         """Contact flag per sample (uint8 0/1) at ``sample_rate_hz("/rub/state")``."""
-        out = np.empty(self._count("/rub/state"), np.uint8)
-        self._blocks_into({"/rub/state": out}, np.uint8, 2)
+        out = np.empty(self.count("/rub/state"), np.uint8)
+        self._blocks_into({"/rub/state": out}, np.uint8)
         return out
 
     def rub_events(self) -> np.ndarray:
         """Contact episodes: structured array of EVENT_FIELDS (s, s, -, N, m)."""
         rows = [_wire.rub_event(d) for _t, _lt, d in self._truth().messages(["/rub/events"])]
-        if len(rows) != self._count("/rub/events"):
-            raise ValueError(f"{self.path}: /rub/events: {len(rows)} events, metadata says {self._count('/rub/events')}")
+        if len(rows) != self.count("/rub/events"):
+            raise ValueError(f"{self.path}: /rub/events: {len(rows)} events, metadata says {self.count('/rub/events')}")
         return np.array(rows, EVENT_DTYPE)
