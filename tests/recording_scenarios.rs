@@ -197,25 +197,15 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
         "{}",
         String::from_utf8_lossy(&rec.stderr)
     );
-    let run = rubsim(&["inspect", out.to_str().unwrap()]);
-    let text = String::from_utf8_lossy(&run.stdout);
-    println!("{text}");
+    let run = rubsim(&["inspect", out.to_str().unwrap(), "--json"]);
     assert!(run.status.success());
-    let line = text
-        .lines()
-        .find(|l| l.contains("impact frequency N·f1 = 240.00 Hz"))
-        .expect("impact line listed");
-    let at: f64 = line
-        .split("line at ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    println!("{:#}", report["impact"]);
+    assert_eq!(report["label"]["class"], "rub_single_point");
+    let impact = &report["impact"];
+    assert!((impact["frequency_hz"].as_f64().unwrap() - 240.0).abs() < 0.005);
+    let at = impact["lines"][0]["frequency_hz"].as_f64().unwrap();
     assert!((at - 240.0).abs() <= 0.5, "line at {at} Hz");
-    assert!(text.contains("class = rub_single_point"));
 }
 
 #[test]
