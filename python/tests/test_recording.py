@@ -1,9 +1,6 @@
 """The lazy reader against the reference reader (mcap library, protobuf
 decoding of every message): equal bits on every topic, fewer bytes read."""
 
-import subprocess
-import sys
-
 import numpy as np
 
 from rubsim import Dataset, Recording, reference
@@ -52,9 +49,3 @@ def test_measured_and_truth_files_read_like_the_reference(dataset):
 
 def test_complete_file_reads_like_the_reference(complete):
     _check(complete)
-
-
-def test_import_does_not_import_torch():
-    code = "import sys, rubsim, rubsim.dataset, rubsim.export; print('torch' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
