@@ -369,7 +369,7 @@ impl From<RecordError> for Visit {
 /// in `bytes`, in file order. Each chunk is decompressed whole and its CRC
 /// checked before any of its messages is passed on (mcap's "prevalidate"
 /// option: one bulk decompression per chunk instead of a streamed one per
-/// record, which cost most of the read time with 20 000 small preview
+/// record, which cost most of the read time with 20 000 small envelope
 /// messages per file).
 fn for_each_message(
     bytes: &[u8],
