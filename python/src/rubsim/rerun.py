@@ -6,7 +6,7 @@ and force and the contact events.
 >>> to_rrd("rec_000005.mcap", "rec_000005.rrd")       # doctest: +SKIP
 
 Entities: ``/accel/<name>`` (m/s^2), ``/truth/<name>`` (clean m/s^2,
-force N), ``/speed/<spool>`` (rpm), ``/tach/<spool>`` (revolution count at
+force N; one view per unit), ``/speed/<spool>`` (rpm), ``/tach/<spool>`` (revolution count at
 each pulse), ``/rub/contact`` (0/1 per sample), ``/rub/events`` (one text
 log line per contact, at its start). The timeline ``time`` is absolute
 (ns since the Unix epoch), as in the MCAP. Needs ``rerun-sdk``. As a
@@ -29,7 +29,10 @@ def _times(start_ns: int, n: int, rate_hz: float) -> np.ndarray:
     return start_ns + np.round(np.arange(n) / rate_hz * 1e9).astype(np.int64)
 
 
-def _scalars(stream, entity, times_ns, values):
+def _scalars(stream, entity, times_ns, values, aggregation="MinMax"):
+    """A time series on the ``time`` timeline; zoomed out, Rerun draws each
+    pixel column's min and max (peak-hold, as the MCAP envelopes)."""
+    stream.log(entity, rr.SeriesLines(aggregation_policy=aggregation), static=True)
     stream.send_columns(
         entity,
         indexes=[rr.TimeColumn("time", timestamp=times_ns.astype("datetime64[ns]"))],
@@ -37,11 +40,11 @@ def _scalars(stream, entity, times_ns, values):
     )
 
 
-def blueprint(truth: bool) -> rrb.Blueprint:
-    """Accelerometers on top; speeds, contact (with the truth) and events below."""
-    views = [rrb.TimeSeriesView(origin="/accel", name="accelerometers (m/s^2)")]
-    if truth:
-        views.append(rrb.TimeSeriesView(origin="/truth", name="truth (m/s^2, N)"))
+def blueprint(signal_views, truth: bool) -> rrb.Blueprint:
+    """One time-series view per (group, unit) of signals on top; speeds,
+    contact (with the truth) and the contact events below.
+    ``signal_views``: [(title, [entity paths])]."""
+    views = [rrb.TimeSeriesView(origin="/", contents=paths, name=title) for title, paths in signal_views]
     lower = [rrb.TimeSeriesView(origin="/speed", name="rotor speed (rpm)")]
     if truth:
         lower += [rrb.TimeSeriesView(origin="/rub/contact", name="in contact (1)"),
@@ -49,12 +52,23 @@ def blueprint(truth: bool) -> rrb.Blueprint:
     return rrb.Blueprint(rrb.Vertical(*views, rrb.Horizontal(*lower)), collapse_panels=True)
 
 
+def _signal_views(rec, truth: bool):
+    """[(title, entities)]: the accelerometers, then the truth signals by unit."""
+    groups = {}
+    roles = ("accel", "truth") if truth else ("accel",)
+    for topic, meta in rec.channels(truth=truth).items():
+        if meta.get("role") in roles:
+            title = ("accelerometers" if meta["role"] == "accel" else "truth") + f" ({meta['unit']})"
+            groups.setdefault(title, []).append(topic)
+    return list(groups.items())
+
+
 def to_rrd(path, out) -> None:
     """Writes the recording at ``path`` (with its truth sidecar, if there) to ``out``."""
     with Recording(path) as rec:
         truth = rec.has_truth
         stream = rr.RecordingStream("rubsim", recording_id=f"rubsim-{rec.info.get('index', path)}")
-        stream.save(out, default_blueprint=blueprint(truth))
+        stream.save(out, default_blueprint=blueprint(_signal_views(rec, truth), truth))
         start = rec.start_time_ns
         for name, x in rec.accel().items():
             rate = rec.sample_rate_hz(f"/accel/{name}")
@@ -69,7 +83,8 @@ def to_rrd(path, out) -> None:
                 rate = rec.sample_rate_hz(f"/truth/{name}")
                 _scalars(stream, f"/truth/{name}", _times(start, len(x), rate), x)
             state = rec.rub_state()
-            _scalars(stream, "/rub/contact", _times(start, len(state), rec.sample_rate_hz("/rub/state")), state)
+            # any contact within a pixel column shows as 1
+            _scalars(stream, "/rub/contact", _times(start, len(state), rec.sample_rate_hz("/rub/state")), state, "Max")
             events = rec.rub_events()
             if len(events):
                 text = [
