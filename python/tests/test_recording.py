@@ -32,6 +32,7 @@ def _check(path):
         assert len(events) == len(ref.rub_events) > 0
         for e, r in zip(events, ref.rub_events):
             assert tuple(e) == tuple(r[k] for k in ("start_s", "end_s", "blade", "peak_force_n", "peak_penetration_m"))
+        assert rec.rub_log() == [(t, m.message) for t, m in ref.rub_log]
         assert rec.label == ref.label and rec.parameters == ref.parameters
         assert rec.scenario == ref.scenario and rec.info == ref.info
     return measured_bytes, size

@@ -267,7 +267,8 @@ fn log_stream(events: &[RubEvent], start: u64) -> Stream<'_> {
 /// The `name` of every rub log line.
 const LOG_NAME: &str = "rubsim.rub";
 
-/// `blade 3 in contact 0.412345–0.412678 s (333 µs): peak force 1.234e2 N, penetration 1.500e-5 m`.
+/// `blade 3 in contact 0.412345-0.412678 s (333 us): peak force 1.234e2 N,
+/// penetration 1.500e-5 m` (ASCII, so any log panel shows it).
 fn log_line(e: &RubEvent) -> String {
     format!(
         "blade {} in contact {:.6}-{:.6} s ({:.0} us): peak force {:.3e} N, penetration {:.3e} m",

@@ -243,6 +243,11 @@ class Recording:
         self._blocks_into({"/rub/state": out}, np.uint8)
         return out
 
+    def rub_log(self) -> list:
+        """The ``/rub/log`` lines (``foxglove.Log``): (log time ns, text) per contact."""
+        return [(t, bytes(_wire.fields(d).get(3, [b""])[-1]).decode())
+                for _topic, t, d in self._truth().messages(["/rub/log"])]
+
     def rub_events(self) -> np.ndarray:
         """Contact episodes: structured array of EVENT_FIELDS (s, s, -, N, m)."""
         rows = [_wire.rub_event(d) for _t, _lt, d in self._truth().messages(["/rub/events"])]

@@ -7,8 +7,8 @@ and force and the contact events.
 
 Entities: ``/accel/<name>`` (m/s^2), ``/truth/<name>`` (clean m/s^2,
 force N; one view per unit), ``/speed/<spool>`` (rpm), ``/tach/<spool>`` (revolution count at
-each pulse), ``/rub/contact`` (0/1 per sample), ``/rub/events`` (one text
-log line per contact, at its start). The timeline ``time`` is absolute
+each pulse), ``/rub/contact`` (0/1 per sample), ``/rub/events`` (the ``/rub/log``
+line of each contact, at its start). The timeline ``time`` is absolute
 (ns since the Unix epoch), as in the MCAP. Needs ``rerun-sdk``. As a
 script: ``python -m rubsim.rerun FILE.mcap OUT.rrd``.
 """
@@ -85,18 +85,12 @@ def to_rrd(path, out) -> None:
             state = rec.rub_state()
             # any contact within a pixel column shows as 1
             _scalars(stream, "/rub/contact", _times(start, len(state), rec.sample_rate_hz("/rub/state")), state, "Max")
-            events = rec.rub_events()
-            if len(events):
-                text = [
-                    f"blade {e['blade']} in contact {e['start_s']:.6f}-{e['end_s']:.6f} s: "
-                    f"peak force {e['peak_force_n']:.3e} N, penetration {e['peak_penetration_m']:.3e} m"
-                    for e in events
-                ]
+            log = rec.rub_log()
+            if log:
                 stream.send_columns(
                     "/rub/events",
-                    indexes=[rr.TimeColumn("time", timestamp=(start + np.round(events["start_s"] * 1e9)
-                                                              .astype(np.int64)).astype("datetime64[ns]"))],
-                    columns=rr.TextLog.columns(text=text, level=["WARN"] * len(text)),
+                    indexes=[rr.TimeColumn("time", timestamp=np.array([t for t, _ in log], "datetime64[ns]"))],
+                    columns=rr.TextLog.columns(text=[text for _, text in log], level=["WARN"] * len(log)),
                 )
         stream.flush()
         stream.disconnect()
