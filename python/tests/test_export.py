@@ -14,13 +14,15 @@ from rubsim.export import to_parquet
 
 
 def test_parquet_equals_the_mcap_arrays(dataset, tmp_path):
-    paths = to_parquet(dataset, tmp_path)
+    # row groups of 3 recordings: several per split, the last one short
+    paths = to_parquet(dataset, tmp_path, row_group=3)
     assert [p.rsplit("/", 1)[1] for p in paths] == ["train.parquet", "validation.parquet"]
     for split, path in zip(("train", "validation"), paths):
         ds = Dataset(dataset, split)
         x, state = ds.accel(), ds.rub_state()
         table = pq.read_table(path)
         assert table.num_rows == len(ds)
+        assert pq.ParquetFile(path).metadata.num_row_groups == -(-len(ds) // 3)
         for c, name in enumerate(ds.channels):
             col = table.column(f"accel.{name}").combine_chunks()
             got = col.flatten().to_numpy().reshape(len(ds), -1)

@@ -101,6 +101,16 @@ class Dataset:
     def __len__(self):
         return len(self.rows)
 
+    def select(self, ks) -> "Dataset":
+        """The recordings ``ks`` (row numbers) of this dataset, in that order."""
+        ks = np.asarray(ks, np.int64)
+        out = object.__new__(Dataset)
+        out.__dict__.update(self.__dict__)
+        out.rows = [self.rows[k] for k in ks]
+        out.labels = {k: v[ks] for k, v in self.labels.items()}
+        out.parameters = {k: v[ks] for k, v in self.parameters.items()}
+        return out
+
     def path(self, k: int) -> str:
         return os.path.join(self.directory, self.rows[k]["path"])
 

@@ -30,14 +30,16 @@ import numpy as np
 
 from .dataset import SPLITS, Dataset
 
-ROW_GROUP = 16  # recordings per row group: 16 x 4 x 51200 float32 = 13 MB
+# Recordings per row group, read and written at a time (memory stays at
+# about one row group): 16 x 4 x 51200 float32 = 13 MB.
+ROW_GROUP = 16
 
 
-def _table(ds: Dataset):
+def _table(ds: Dataset, sample_rate_hz: float):
     import pyarrow as pa
 
     x = ds.accel()
-    n, _c, s = x.shape
+    s = x.shape[2]
     columns = {k: pa.array(v) for k, v in ds.labels.items()}
     for k, v in ds.parameters.items():
         columns[f"param.{k}"] = pa.array(v, mask=np.isnan(v))
@@ -47,16 +49,17 @@ def _table(ds: Dataset):
     state = ds.rub_state()
     columns["rub_state"] = pa.FixedSizeListArray.from_arrays(pa.array(state.reshape(-1)), state.shape[1])
     meta = {
-        "rubsim.sample_rate_hz": repr(ds.sample_rate_hz) if n else "",
+        "rubsim.sample_rate_hz": repr(sample_rate_hz),
         "rubsim.channels": ",".join(ds.channels),
         "rubsim.units": "accel m/s^2; peak_contact_force_n N; peak_penetration_m m; rub_state 1",
     }
     return pa.table(columns).replace_schema_metadata(meta)
 
 
-def to_parquet(directory, out) -> list:
+def to_parquet(directory, out, row_group: int = ROW_GROUP) -> list:
     """Writes ``out/data/<split>.parquet`` for every non-empty split and the
-    dataset card ``out/README.md``; returns the Parquet paths."""
+    dataset card ``out/README.md``, ``row_group`` recordings at a time;
+    returns the Parquet paths."""
     import pyarrow.parquet as pq
 
     os.makedirs(os.path.join(out, "data"), exist_ok=True)
@@ -66,8 +69,17 @@ def to_parquet(directory, out) -> list:
         if len(ds) == 0:
             continue
         path = os.path.join(out, "data", f"{split}.parquet")
-        pq.write_table(_table(ds), path, compression="zstd", row_group_size=ROW_GROUP,
-                       write_statistics=["index", "build", "class", "split"])
+        rate, writer = ds.sample_rate_hz, None
+        try:
+            for first in range(0, len(ds), row_group):
+                table = _table(ds.select(range(first, min(first + row_group, len(ds)))), rate)
+                if writer is None:
+                    writer = pq.ParquetWriter(path, table.schema, compression="zstd",
+                                              write_statistics=["index", "build", "class", "split"])
+                writer.write_table(table)
+        finally:
+            if writer is not None:
+                writer.close()
         written.append((split, path))
     with open(os.path.join(out, "README.md"), "w") as f:
         f.write(_card(Dataset(directory), [s for s, _ in written]))
