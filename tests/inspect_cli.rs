@@ -132,6 +132,35 @@ fn json_report_of_rub_healthy_and_unlabelled_files() {
 }
 
 #[test]
+fn per_sample_complete_file_lists_a_message_per_sample() {
+    let dir = scratch_dir("inspect_per_sample");
+    let scenario = short_scenario(&dir);
+    let out = dir.join("full.mcap");
+    let o = rubsim()
+        .arg("record")
+        .arg(&scenario)
+        .args(["--index", "0", "--with-truth", "--per-sample", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = inspect(&out, &[]);
+    assert_eq!(r["content"], "complete");
+    let files = r["files"].as_array().unwrap();
+    assert_eq!(files.len(), 1);
+    let topics = files[0]["topics"].as_array().unwrap();
+    let per_sample: Vec<&Value> = topics.iter().filter(|t| t["role"] == "sample").collect();
+    // 4 accelerometers + 6 truth signals, 0.25 s at 25.6 kHz each
+    assert_eq!(per_sample.len(), 10);
+    for t in per_sample {
+        assert_eq!(
+            (t["messages"].as_u64(), t["count"].as_u64()),
+            (Some(6400), Some(6400))
+        );
+    }
+}
+
+#[test]
 fn a_missing_file_is_one_error_naming_it() {
     let dir = scratch_dir("inspect_missing");
     let missing = dir.join("nope.mcap");
