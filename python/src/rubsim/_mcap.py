@@ -5,7 +5,8 @@ attachment indexes; schemas and statistics are skipped) from the end of the file
 reads messages of chosen channels through each chunk's message indexes:
 for an uncompressed chunk (rubsim's measured files) only the bytes of those
 messages are read; a compressed chunk (truth sidecars) is read and
-decompressed whole, its CRC checked. ``bytes_read`` counts every byte
+decompressed whole, its CRC checked, and kept for the next read (the last
+four per file). ``bytes_read`` counts every byte
 taken from the file. Record layouts: the MCAP specification, version 0.
 """
 
@@ -25,6 +26,9 @@ OP_ATTACHMENT_INDEX, OP_METADATA, OP_METADATA_INDEX = 0x0A, 0x0C, 0x0D
 _FOOTER_LEN = 1 + 8 + 8 + 8 + 4
 # opcode, record length, channel id, sequence, log time, publish time
 _MESSAGE_HEAD = 1 + 8 + 2 + 4 + 8 + 8
+# Decompressed chunks kept per file, so reading several truth topics one
+# after another decompresses each chunk once (rubsim chunks: 1 MiB).
+_CACHED_CHUNKS = 4
 _U64, _U32, _U16 = struct.Struct("<Q"), struct.Struct("<I"), struct.Struct("<H")
 
 
@@ -109,6 +113,7 @@ class McapFile:
         self._fd = os.open(self.path, os.O_RDONLY)
         self.size = os.fstat(self._fd).st_size
         self.bytes_read = 0
+        self._decompressed = {}  # chunk offset -> records, the last _CACHED_CHUNKS
         try:
             self.summary = self._read_summary()
         except Exception:
@@ -260,6 +265,17 @@ class McapFile:
                     yield self._message(buf, rel)
 
     def _compressed(self, chunk, entries):
+        records = self._decompressed.get(chunk.start_offset)
+        if records is None:
+            records = self._decompress(chunk)
+            if len(self._decompressed) >= _CACHED_CHUNKS:
+                self._decompressed.pop(next(iter(self._decompressed)))
+            self._decompressed[chunk.start_offset] = records
+        for off, _cid in entries:
+            yield self._message(records, off)
+
+    def _decompress(self, chunk) -> bytes:
+        """The records of a compressed chunk, read whole and CRC-checked."""
         record = self.read(chunk.start_offset, chunk.length)
         if record[0] != OP_CHUNK:
             raise McapError(f"{self.path}: chunk index points at opcode {record[0]}")
@@ -273,8 +289,7 @@ class McapFile:
         records = zstandard.ZstdDecompressor().decompress(bytes(data), max_output_size=usize)
         if len(records) != usize or (crc and zlib.crc32(records) != crc):
             raise McapError(f"{self.path}: chunk at {chunk.start_offset}: CRC or size mismatch")
-        for off, _cid in entries:
-            yield self._message(records, off)
+        return records
 
     def _message(self, buf, off):
         if buf[off] != OP_MESSAGE:
