@@ -137,6 +137,7 @@ fn kappa_1_6_impact_frequency_sidebands_and_band_power() {
             0,
             &data.join(format!("{file}.mcap")),
             Layout::Split,
+            &Default::default(),
         )
         .unwrap();
         assert_eq!(rec.label["class"], class);

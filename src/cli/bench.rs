@@ -205,7 +205,13 @@ fn features(repeats: usize) -> anyhow::Result<()> {
     let mut files = Vec::new();
     for index in [0, rub] {
         let source = dir.join(format!("source_{index}.mcap"));
-        record_to(&scenario, index, &source, Layout::Split)?;
+        record_to(
+            &scenario,
+            index,
+            &source,
+            Layout::Split,
+            &Default::default(),
+        )?;
         for copy in 0..FEATURE_COPIES {
             let path = dir.join(format!("r{index:04}_{copy:02}.mcap"));
             std::fs::copy(&source, &path)?;

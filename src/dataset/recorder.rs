@@ -405,11 +405,12 @@ pub fn record_to(
     index: u64,
     out: &Path,
     layout: Layout,
+    opts: &WriteOptions,
 ) -> anyhow::Result<Recording> {
     let rec = record(d, index)?;
     match layout {
-        Layout::Split => crate::record::write_split(out, &rec, &WriteOptions::default())?,
-        Layout::WithTruth => crate::record::write(out, &rec)?,
+        Layout::Split => crate::record::write_split(out, &rec, opts)?,
+        Layout::WithTruth => crate::record::write_with(out, &rec, opts)?,
     }
     Ok(rec)
 }

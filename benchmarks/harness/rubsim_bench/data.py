@@ -1,10 +1,9 @@
 """Everything the benchmark reads from a dataset directory, in one module.
 
-The manifest and ``dataset.json`` come through ``tools/rubsim_dataset.py``
-and the recordings through ``tools/rubsim_mcap.py`` of this repository
-(until those become the installable package ``python/``: only this module
-then changes). Only measured files are opened (``rec_*.mcap``), never the
-truth sidecars: what a diagnostic algorithm may see.
+The manifest, ``dataset.json`` and the recordings come through the
+``rubsim`` package (``python/``). Only measured files are opened
+(``rec_*.mcap``), never the truth sidecars: what a diagnostic algorithm
+may see.
 """
 
 from __future__ import annotations
@@ -12,21 +11,20 @@ from __future__ import annotations
 import csv
 import math
 import os
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+import rubsim
+from rubsim import dataset as rubsim_dataset
 
+# The checkout this harness belongs to (its rubsim binary, its suites).
 REPO = Path(__file__).resolve().parents[3]
-sys.path.insert(0, str(REPO / "tools"))
-import rubsim_dataset  # noqa: E402
-import rubsim_mcap  # noqa: E402
 
 # Columns of `rubsim features` that identify a row or carry its label: never
 # inputs of a model.
-KEY_COLUMNS = ("file_name", "channel", "class", "severity_grade", "window_index",
-               "window_start", "window_duration")
+KEY_COLUMNS = ("file_name", "split", "build", "index", "channel", "class", "severity_grade",
+               "window_index", "window_start", "window_duration")
 
 
 def read_manifest(dataset_dir) -> list:
@@ -116,10 +114,11 @@ def measured_fields(path) -> dict:
 def accelerations(dataset_dir, row):
     """(channel names, float32 (channels, samples) m/s^2, sample rate Hz) of
     a recording's measured file."""
-    rec = rubsim_mcap.load_file(os.path.join(dataset_dir, row["path"]))
-    names = list(rec.accel)
-    rate = rec.accel[names[0]].sample_rate_hz
-    return names, np.stack([rec.accel[n].samples for n in names]), rate
+    with rubsim.Recording(os.path.join(dataset_dir, row["path"])) as rec:
+        accel = rec.accel()
+        names = list(accel)
+        rate = rec.sample_rate_hz(f"/accel/{names[0]}")
+    return names, np.stack([accel[n] for n in names]), rate
 
 
 def as_number(value) -> float:
