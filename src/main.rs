@@ -23,13 +23,22 @@ fn main() -> std::process::ExitCode {
     match cli.run() {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            // One line, control characters removed: the chain of causes,
+            // One line, control characters removed: each cause said once,
             // never a multi-line or coloured dump of a dependency's error.
-            eprintln!(
-                "error: {}",
-                rubsim::input::one_line(&format!("{e:#}"), 2000)
-            );
+            eprintln!("error: {}", rubsim::input::one_line(&message(&e), 2000));
             std::process::ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes, each said once: a cause already in the text
+/// (as `RecordError` puts its I/O error there) is not repeated.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = e.to_string();
+    for cause in e.chain().skip(1).map(ToString::to_string) {
+        if !text.contains(&cause) {
+            text = format!("{text}: {cause}");
+        }
+    }
+    text
 }

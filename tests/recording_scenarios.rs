@@ -70,7 +70,7 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
         let path = scenario(&dir, class, &[SHORT[0], SHORT[1], (WEIGHTS, &weights)]);
         let s = DatasetScenario::load(&path).unwrap();
         let out = dir.join(format!("{class}.mcap"));
-        let rec = record_to(&s, 3, &out, Layout::Split).unwrap();
+        let rec = record_to(&s, 3, &out, Layout::Split, &Default::default()).unwrap();
         assert_eq!(rec.label["class"], class);
         // Round trip, bit-exact for floats.
         let back = record::read(&out).unwrap();
@@ -119,8 +119,8 @@ fn the_same_draw_gives_byte_identical_files() {
             dir.join(format!("a{index}.mcap")),
             dir.join(format!("b{index}.mcap")),
         );
-        record_to(&s, index, &a, Layout::Split).unwrap();
-        record_to(&s, index, &b, Layout::Split).unwrap();
+        record_to(&s, index, &a, Layout::Split, &Default::default()).unwrap();
+        record_to(&s, index, &b, Layout::Split, &Default::default()).unwrap();
         for (x, y) in [
             (a.clone(), b.clone()),
             (record::truth_path(&a), record::truth_path(&b)),
@@ -205,25 +205,15 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
         "{}",
         String::from_utf8_lossy(&rec.stderr)
     );
-    let run = rubsim(&["inspect", out.to_str().unwrap()]);
-    let text = String::from_utf8_lossy(&run.stdout);
-    println!("{text}");
+    let run = rubsim(&["inspect", out.to_str().unwrap(), "--json"]);
     assert!(run.status.success());
-    let line = text
-        .lines()
-        .find(|l| l.contains("impact frequency N·f1 = 240.00 Hz"))
-        .expect("impact line listed");
-    let at: f64 = line
-        .split("line at ")
-        .nth(1)
-        .unwrap()
-        .split(' ')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    println!("{:#}", report["impact"]);
+    assert_eq!(report["label"]["class"], "rub_single_point");
+    let impact = &report["impact"];
+    assert!((impact["frequency_hz"].as_f64().unwrap() - 240.0).abs() < 0.005);
+    let at = impact["lines"][0]["frequency_hz"].as_f64().unwrap();
     assert!((at - 240.0).abs() <= 0.5, "line at {at} Hz");
-    assert!(text.contains("class = rub_single_point"));
 }
 
 #[test]
@@ -323,6 +313,7 @@ fn contacts_under_way_at_the_start_are_clipped_to_the_recording() {
             index,
             &dir.join(format!("r{index}.mcap")),
             Layout::Split,
+            &Default::default(),
         )
         .unwrap_or_else(|e| panic!("index {index}: {e:#}"));
         assert!(

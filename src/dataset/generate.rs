@@ -19,6 +19,7 @@ use super::outdir::{file_name, finish, prepare};
 use super::recorder::{Layout, record_to};
 use super::scenario::DatasetScenario;
 use super::split::{Split, SplitRule, assign};
+use crate::record::WriteOptions;
 
 /// What to generate and where.
 #[derive(Debug, Clone)]
@@ -222,7 +223,7 @@ fn write_one(
     layout: Layout,
 ) -> anyhow::Result<Row> {
     let name = file_name(index);
-    let rec = record_to(d, index, &out.join(&name), layout)
+    let rec = record_to(d, index, &out.join(&name), layout, &WriteOptions::default())
         .with_context(|| format!("recording {index}"))?;
     let (file, truth) = entries(out, &name, layout)?;
     Row::new(&rec, file, truth, d.file.seed, split)

@@ -32,8 +32,9 @@ enum Sink {
     Speed(usize),
     RubEvents,
     RubState,
-    /// Not read: a preview (derived from a signal, not part of the
-    /// recording) or a truth signal that was not asked for.
+    /// Not read: an envelope, per-sample, log or contact channel (derived
+    /// from another, not part of the recording) or a truth signal that was
+    /// not asked for.
     Skip,
 }
 
@@ -271,7 +272,7 @@ fn add_channel(
             rec.rub_state.sample_rate_hz = info.rate(path)?;
             Sink::RubState
         }
-        role::PREVIEW => Sink::Skip,
+        role::ENVELOPE | role::SAMPLE | role::RUB_LOG | role::RUB_CONTACT => Sink::Skip,
         other => {
             return Err(format_error(
                 path,
@@ -389,7 +390,7 @@ impl From<RecordError> for Visit {
 /// in `bytes`, in file order. Each chunk is decompressed whole and its CRC
 /// checked before any of its messages is passed on (mcap's "prevalidate"
 /// option: one bulk decompression per chunk instead of a streamed one per
-/// record, which cost most of the read time with 20 000 small preview
+/// record, which cost most of the read time with 20 000 small envelope
 /// messages per file). The data-section CRC (which covers the magic and
 /// the header record) and the summary CRC (the summary and the footer) are
 /// checked too, so a flipped byte anywhere in the file is an error; no
