@@ -164,13 +164,13 @@ fn impact_frequency_holds_on_the_rub_draws(out: &Path) {
     }
 }
 
-/// The suite TOML of a 16-recording build of the short default scenario
+/// The suite TOML of a 24-recording build of the short default scenario
 /// (0.25 s records): detection on an i.i.d. split only.
 fn micro_suite(dir: &Path) -> PathBuf {
     let scenario = short_scenario(dir);
     let text = format!(
-        "name = \"micro\"\nscenario = {:?}\ncount = 16\n\n[[splits]]\nname = \"iid\"\n\
-         rule = \"build_hash\"\ntest_fraction = 0.5\n\n[[tasks]]\nname = \"detection\"\n\
+        "name = \"micro\"\nscenario = {:?}\ncount = 24\n\n[[splits]]\nname = \"iid\"\n\
+         rule = \"build_hash\"\ntest_fraction = 0.3\n\n[[tasks]]\nname = \"detection\"\n\
          kind = \"binary\"\nlabel = \"class\"\npositive = [\"rub_*\"]\nsplits = [\"iid\"]\n",
         scenario.to_str().unwrap()
     );

@@ -59,7 +59,7 @@ fn json_report_of_rub_healthy_and_unlabelled_files() {
     let dir = scratch_dir("inspect_cli");
     let scenario = short_scenario(&dir);
     let (rub, healthy) = (dir.join("rub.mcap"), dir.join("healthy.mcap"));
-    record(&scenario, 5, &rub);
+    record(&scenario, 9, &rub);
     record(&scenario, 0, &healthy);
 
     let r = inspect(&rub, &[]);

@@ -29,7 +29,9 @@ def test_parquet_equals_the_mcap_arrays(dataset, tmp_path):
             assert got.dtype == np.float32 and got.tobytes() == np.ascontiguousarray(x[:, c]).tobytes()
         assert table.column("rub_state").combine_chunks().flatten().to_numpy().tobytes() == state.tobytes()
         for k, v in ds.labels.items():
-            assert table.column(k).to_pylist() == v.tolist(), k
+            # NaN labels (no onset) are null in the table
+            want = [None if isinstance(e, float) and math.isnan(e) else e for e in v.tolist()]
+            assert table.column(k).to_pylist() == want, k
         frame = pd.read_parquet(path)
         for k, v in ds.parameters.items():
             got = frame[f"param.{k}"].to_numpy(dtype=float, na_value=np.nan)
