@@ -154,3 +154,36 @@ fn merge_refuses_incomplete_or_overlapping_shards() {
     fs::create_dir_all(&bad).unwrap();
     fails_with(&merge(&out, &[&s0, &bad]), &["bad", "no dataset.json"]);
 }
+
+/// Fault draws of a dataset scenario that describe no fault: a closure
+/// whose duration is not positive (it would end before it starts), a
+/// defective bearing without rolling elements. (Tip offsets are drawn one
+/// per blade here; too many given offsets is `rubsim simulate`'s case,
+/// tests/simulate_cli.rs.) Each names the file and the field; nothing is
+/// written.
+#[test]
+fn impossible_fault_draws_are_named_and_write_nothing() {
+    let dir = scratch_dir("dataset_errors_faults");
+    let text = fs::read_to_string(short_scenario(&dir)).unwrap();
+    for (name, from, to, field) in [
+        (
+            "closure",
+            "duration_s = { log_uniform = [0.03, 0.5] }",
+            "duration_s = { uniform = [-0.2, -0.1] }",
+            "rub.closure.duration_s",
+        ),
+        (
+            "bearing",
+            "elements = 8\nelement_diameter = 6.75e-3",
+            "elements = 0\nelement_diameter = 6.75e-3",
+            "elements",
+        ),
+    ] {
+        assert!(text.contains(from), "{name}: the default changed");
+        let bad = dir.join(format!("{name}.toml"));
+        fs::write(&bad, text.replace(from, to)).unwrap();
+        let out = dir.join(format!("out_{name}"));
+        fails_with(&run(&gen_args(&bad, &out)), &[bad.to_str().unwrap(), field]);
+        assert!(!out.exists(), "{name}: wrote {}", out.display());
+    }
+}

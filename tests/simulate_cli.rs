@@ -79,6 +79,10 @@ const TONE: &str = "[[tones]]\nname = \"stage\"\nnode = NODE\nspool = \"inner\"\
 /// A background source of RMS `RMS` with a band up to `TOP` Hz.
 const BACKGROUND: &str = "[[background]]\nname = \"casing\"\nnode = 44\nrms = RMS\nseed = 1\nshape_db = [[50.0, 0.0], [TOP, -10.0]]\n\n[rub]";
 
+/// A bearing defect on a bearing with no rolling elements, before `[rub]`.
+const BEARING: &str = "[[bearing_defects]]\nbearing = \"bearing1\"\nrace = \"outer\"\nelements = 0\n\
+    element_diameter = 0.008\npitch_diameter = 0.04\nimpulse_n = 50.0\nimpulse_duration_s = 1.0e-4\n\n[rub]";
+
 #[test]
 fn bad_scenarios_are_refused_and_write_nothing() {
     let tone_node = TONE.replace("NODE", "99");
@@ -143,6 +147,27 @@ fn bad_scenarios_are_refused_and_write_nothing() {
             "background_band",
             ("[rub]", wide.as_str()),
             "below the output Nyquist frequency 12800 Hz",
+        ),
+        (
+            "tip_offsets",
+            (
+                "friction = 0.3",
+                "friction = 0.3\ntip_offsets = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 5.0e-5]",
+            ),
+            "rub.tip_offsets",
+        ),
+        (
+            "closure_backwards",
+            (
+                "friction = 0.3",
+                "friction = 0.3\nclosure = [[1.0, 0.0], [0.5, 1.0e-4]]",
+            ),
+            "the closure cannot end before it starts",
+        ),
+        (
+            "bearing_elements",
+            ("[rub]", BEARING),
+            "bearing_defects[0].elements",
         ),
     ] {
         let dir = tmp(name);
