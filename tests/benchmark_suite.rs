@@ -103,13 +103,16 @@ fn tiny_suite_builds_scores_and_passes_the_harness_tests() {
             assert_eq!(per.contains_key(task), applies, "{baseline} {task}");
         }
     }
-    // The envelope rule finds every rub of the tiny suite's i.i.d. test set
-    // (its rubs are grade 2 and above; measured AUC 1.0).
-    let env_auc = scores["predictions"]["envelope"]["detection/iid"]["auc"]["value"]
-        .as_f64()
-        .unwrap();
-    println!("envelope rule detection/iid AUC {env_auc}");
-    assert!(env_auc >= 0.95, "{env_auc}");
+    // The envelope rule sees the severe rubs: grade 4 (incursion ≥ 15 % of
+    // the clearance) against every negative, AUC 1.000 on the 600 recordings
+    // of rubsim-rub-v1 (BENCHMARKS.md); the incipient ones it does not
+    // (0.59 there), which is the point of the grades.
+    let env = &scores["predictions"]["envelope"]["detection/iid"];
+    let severe = env["positives_by_severity"]["4"].as_u64().unwrap_or(0);
+    let severe_auc = env["auc_by_severity"]["4"].as_f64().unwrap_or(f64::NAN);
+    println!("envelope rule detection/iid: grade-4 AUC {severe_auc} over {severe} rubs");
+    assert!(severe >= 3, "{severe} grade-4 rubs in the i.i.d. test set");
+    assert!(severe_auc >= 0.95, "{severe_auc}");
 
     impact_frequency_holds_on_the_rub_draws(&out);
 
@@ -130,36 +133,37 @@ fn tiny_suite_builds_scores_and_passes_the_harness_tests() {
     assert!(!stderr.contains("skipped"), "no harness test may skip here");
 }
 
+/// A line prominence no healthy row of the default suite reaches but 0.5 %.
+const PROMINENT: f64 = 2.0;
+
 /// `impact_frequency` within 1 % of N·f1 on the rub rows of the tiny
-/// suite's feature table, per channel. Its 40 recordings are the default
-/// scenario's first 40 (files depend on the index only); measured there:
-/// 89 of 92 rub rows of grade ≥ 2, per channel 21–23 of 23 (the misses are
-/// channels on which the rub lines do not rise above the background:
-/// docs/features.md). Bounds: ≥ 95 % of all rows, ≥ 90 % per channel (one
-/// more miss on a channel breaks it); grade 1 (< 100 N) ≥ 80 % once five
-/// such rows exist.
+/// suite's feature table whose impact lines stand out of the engine
+/// background: `impact_line_prominence` ≥ 2.0, above 99.5 % of the healthy
+/// rows of rubsim-rub-v1 (4 of 844 reach it; their 99th percentile is
+/// 1.86). Measured there: 312 of 316 such rub rows (98.7 %), grade 1
+/// included (16 of 16). Bounds: ≥ 95 % of all such rows, ≥ 90 % per channel
+/// with ≥ 10 rows. Rubs below the background have no line to find
+/// (docs/features.md gives the rates over every rub).
 fn impact_frequency_holds_on_the_rub_draws(out: &Path) {
     let rows = csv_rows(&out.join("features.csv"));
-    let mut per: BTreeMap<(String, bool), (usize, usize)> = BTreeMap::new();
+    let mut per: BTreeMap<String, (usize, usize)> = BTreeMap::new();
     for r in rows.iter().filter(|r| r["class"].starts_with("rub")) {
-        let grade: u32 = r["severity_grade"].parse().unwrap();
+        let prominence: f64 = r["impact_line_prominence"].parse().unwrap();
+        if prominence.is_nan() || prominence < PROMINENT {
+            continue;
+        }
         let dev: f64 = r["impact_deviation_inner"].parse().unwrap();
-        let e = per.entry((r["channel"].clone(), grade >= 2)).or_default();
+        let e = per.entry(r["channel"].clone()).or_default();
         e.0 += usize::from(dev.abs() < 0.01);
         e.1 += 1;
     }
-    println!("impact frequency within 1 % of N f1 (channel, grade >= 2): {per:?}");
-    let (hits, total) =
-        (per.iter().filter(|((_, g), _)| *g)).fold((0, 0), |(h, t), (_, (a, b))| (h + a, t + b));
-    assert!(total >= 40, "{total} rub rows of grade >= 2");
+    println!("impact frequency within 1 % of N f1 on prominent rub rows per channel: {per:?}");
+    let (hits, total) = per.values().fold((0, 0), |(h, t), (a, b)| (h + a, t + b));
+    assert!(total >= 30, "{total} prominent rub rows");
     assert!(hits as f64 >= 0.95 * total as f64, "{hits} of {total}");
-    for ((channel, severe), (h, t)) in &per {
-        let bound = if *severe { 0.90 } else { 0.80 };
-        if *severe || *t >= 5 {
-            assert!(
-                *h as f64 >= bound * *t as f64,
-                "{channel} grade>=2 {severe}: {h} of {t}"
-            );
+    for (channel, (h, t)) in &per {
+        if *t >= 10 {
+            assert!(*h as f64 >= 0.90 * *t as f64, "{channel}: {h} of {t}");
         }
     }
 }

@@ -168,7 +168,7 @@ fn impossible_fault_draws_are_named_and_write_nothing() {
     for (name, from, to, field) in [
         (
             "closure",
-            "duration_s = { log_uniform = [0.03, 0.5] }",
+            "duration_s = { log_uniform = [0.03, 0.3] }",
             "duration_s = { uniform = [-0.2, -0.1] }",
             "rub.closure.duration_s",
         ),

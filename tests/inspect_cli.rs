@@ -59,11 +59,11 @@ fn json_report_of_rub_healthy_and_unlabelled_files() {
     let dir = scratch_dir("inspect_cli");
     let scenario = short_scenario(&dir);
     let (rub, healthy) = (dir.join("rub.mcap"), dir.join("healthy.mcap"));
-    record(&scenario, 9, &rub);
+    record(&scenario, 10, &rub);
     record(&scenario, 0, &healthy);
 
     let r = inspect(&rub, &[]);
-    assert_eq!(r["label"]["class"], "rub_single_point");
+    assert_eq!(r["label"]["class"], "rub_multi_point");
     let files = r["files"].as_array().unwrap();
     assert_eq!(files.len(), 2);
     let (measured, truth) = (&files[0], &files[1]);

@@ -48,8 +48,8 @@ fn envelope(all: &[(String, Vec<u8>)], topic: &str) -> Vec<Vec<f32>> {
 fn envelopes_keep_the_peak_and_rms_of_rub_recordings() {
     let dir = dataset_support::scratch_dir("record_envelope_rub");
     let scenario = DatasetScenario::load(&dataset_support::short_scenario(&dir)).unwrap();
-    // Indices 5 (multi-point) and 9 (single-point rub) of the default seed.
-    for index in [5, 9] {
+    // Indices 5 (multi-point) and 11 (single-point rub) of the default seed.
+    for index in [5, 11] {
         let rec = record(&scenario, index).unwrap();
         assert!(rec.label["class"].starts_with("rub_"), "index {index}");
         let path = dir.join(format!("rec_{index}.mcap"));

@@ -172,7 +172,7 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
                 "clearance = 7.5e-3",
             ),
             (
-                "stiffness = { log_uniform = [5.0e6, 1.0e8] }",
+                "stiffness = { log_uniform = [2.0e7, 2.0e8] }",
                 "stiffness = 4.0e7",
             ),
             (
@@ -184,10 +184,13 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
                 "dent_half_width_deg = 5.0",
             ),
             (
-                "incursion_m = { log_uniform = [3.0e-6, 1.5e-3] }",
+                "incursion_m = { log_uniform = [1.0e-4, 2.0e-3] }",
                 "dent_depth_ratio = 1.3333333",
             ),
-            ("none = 0.5", "none = 1.0"),
+            (
+                "none = 0.25\nramp = 0.1\npulse = 0.65",
+                "none = 1.0\nramp = 0.0\npulse = 0.0",
+            ),
             (WEIGHTS, &weights),
         ],
     );

@@ -44,8 +44,8 @@ def dataset(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def complete(tmp_path_factory) -> Path:
-    """Recording 9 (a single-point rub) as one complete file."""
+    """Recording 11 (a single-point rub) as one complete file."""
     dir = tmp_path_factory.mktemp("complete")
-    path = dir / "rec_9.mcap"
-    rubsim("record", short_scenario(dir), "--index", 9, "--out", path, "--with-truth")
+    path = dir / "rec_11.mcap"
+    rubsim("record", short_scenario(dir), "--index", 11, "--out", path, "--with-truth")
     return path
