@@ -14,7 +14,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use dataset_support::{scratch_dir, short_scenario};
+use dataset_support::{csv_rows, scratch_dir, short_scenario};
 use python_env::python;
 
 fn root() -> &'static Path {
@@ -35,19 +35,6 @@ fn harness(args: &[&dyn AsRef<std::ffi::OsStr>], env: &[(&str, &Path)]) -> Outpu
         String::from_utf8_lossy(&o.stderr)
     );
     o
-}
-
-fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
-    let text = fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    lines
-        .map(|l| {
-            (header.iter().map(|h| h.to_string()))
-                .zip(l.split(',').map(str::to_string))
-                .collect()
-        })
-        .collect()
 }
 
 fn json(path: &Path) -> serde_json::Value {

@@ -3,11 +3,14 @@
 //! on D = 7.5 mm) simulated healthy and rubbing with the default sensors
 //! and without the engine's tones and background, as in the paper.
 
-use std::collections::HashMap;
+mod dataset_support;
+
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use dataset_support::csv_rows;
 use rubsim::dataset::{DatasetScenario, Layout, record_to};
 use rubsim::features::spectrum::{FrequencyBand, Spectrum};
 use rubsim::features::window::Window;
@@ -73,21 +76,7 @@ fn scenario_text(class: &str) -> String {
     toml::to_string(&t).unwrap()
 }
 
-/// Rows of a CSV written by `rubsim features`, as column → text.
-fn read_csv(path: &Path) -> Vec<HashMap<String, String>> {
-    let text = fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    lines
-        .map(|l| {
-            (header.iter().map(|h| h.to_string()))
-                .zip(l.split(',').map(str::to_string))
-                .collect()
-        })
-        .collect()
-}
-
-fn value(row: &HashMap<String, String>, column: &str) -> f64 {
+fn value(row: &BTreeMap<String, String>, column: &str) -> f64 {
     row[column].parse().unwrap()
 }
 
@@ -97,7 +86,7 @@ fn db(power_ratio: f64) -> f64 {
 
 /// Runs `rubsim features DATA --out CSV EXTRA…`; its rows (2 files × 4
 /// channels).
-fn features(data: &Path, csv: &Path, extra: &[&str]) -> Vec<HashMap<String, String>> {
+fn features(data: &Path, csv: &Path, extra: &[&str]) -> Vec<BTreeMap<String, String>> {
     let run = Command::new(env!("CARGO_BIN_EXE_rubsim"))
         .arg("features")
         .arg(data)
@@ -111,7 +100,7 @@ fn features(data: &Path, csv: &Path, extra: &[&str]) -> Vec<HashMap<String, Stri
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    let rows = read_csv(csv);
+    let rows = csv_rows(csv);
     assert_eq!(rows.len(), 8, "2 files × 4 channels");
     rows
 }
