@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{E, NU, RHO, euler_bernoulli_beam, rel, undamped_hz, uniform_beam};
+use common::{E, NU, RHO, euler_bernoulli_beam, hollow_beam, rel, undamped_hz, uniform_beam};
 use rubsim::fe::beam::{BeamEffects, BeamSection};
 use std::f64::consts::PI;
 
@@ -58,10 +58,14 @@ fn euler_bernoulli_hz(beta_l: f64, length: f64) -> f64 {
     beta_l * beta_l / (2.0 * PI * length * length) * (E * s.inertia / (RHO * s.area)).sqrt()
 }
 
+/// Timoshenko pinned–pinned, mode n, of the solid beam.
+fn timoshenko_pinned_hz(n: usize, length: f64) -> f64 {
+    pinned_hz(&section(), n, length)
+}
+
 /// Timoshenko pinned–pinned, mode n: the lower root of
 /// ρAρI ω⁴ − ω² (κGAρA + k²(κGAρI + ρA EI)) + κGA EI k⁴ = 0, k = nπ/L.
-fn timoshenko_pinned_hz(n: usize, length: f64) -> f64 {
-    let s = section();
+fn pinned_hz(s: &Section, n: usize, length: f64) -> f64 {
     let k = n as f64 * PI / length;
     let kga = s.shear_area * s.shear_modulus;
     let (ra, ri) = (RHO * s.area, RHO * s.inertia);
@@ -281,6 +285,55 @@ fn stubby_beams_match_timoshenko_closed_form() {
             "shear must soften"
         );
     }
+}
+
+/// The `cowper` option on a stubby tube (L/D = 5, d/D = 0.6, where
+/// Cowper's κ = 0.582 and the paper's 0.528 differ by 10 %): the pinned–
+/// pinned frequencies follow the Timoshenko closed form with Cowper's
+/// coefficient, written out here from Cowper (1966), within the 0.3 % the
+/// 40-element discretisation leaves on the solid stubby beam (above).
+#[test]
+fn the_cowper_option_matches_the_closed_form_with_cowpers_coefficient() {
+    let (l, inner) = (5.0 * DIAMETER, 0.6 * DIAMETER);
+    let m2: f64 = 0.36;
+    let p = (1.0 + m2).powi(2);
+    let cowper = 6.0 * (1.0 + NU) * p / ((7.0 + 6.0 * NU) * p + (20.0 + 12.0 * NU) * m2);
+    let area = PI * (DIAMETER.powi(2) - inner.powi(2)) / 4.0;
+    let tube = Section {
+        area,
+        inertia: PI * (DIAMETER.powi(4) - inner.powi(4)) / 64.0,
+        shear_area: cowper * area,
+        shear_modulus: E / (2.0 * (1.0 + NU)),
+    };
+    let beam = |option: &str| {
+        bending(
+            &undamped_hz(&hollow_beam(
+                l,
+                DIAMETER,
+                inner,
+                ELEMENTS,
+                option,
+                &pinned_supports(l),
+            )),
+            0,
+        )
+    };
+    let (with_cowper, with_paper) = (beam("shear_coefficient = \"cowper\""), beam(""));
+    for k in 0..4 {
+        let closed = pinned_hz(&tube, k + 1, l);
+        println!(
+            "mode {}: cowper {:.2} Hz, closed form {:.2} ({:+.3} %); paper coefficient {:+.3} %",
+            k + 1,
+            with_cowper[k],
+            closed,
+            100.0 * rel(with_cowper[k], closed),
+            100.0 * rel(with_paper[k], closed)
+        );
+        assert!(rel(with_cowper[k], closed).abs() < 3e-3);
+    }
+    // The option is what moved them: the paper's coefficient is off the
+    // Cowper closed form by more than the tolerance on the fourth mode.
+    assert!(rel(with_paper[3], pinned_hz(&tube, 4, l)).abs() > 3e-3);
 }
 
 #[test]

@@ -7,6 +7,7 @@
 //! which is exactly how the two planes of MODEL.md §3 differ.
 
 use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
 
 /// 8×8 element matrix.
 pub type Mat8 = SMatrix<f64, 8, 8>;
@@ -44,14 +45,32 @@ pub struct BeamEffects {
     pub shear_deformation: bool,
     /// Rotary inertia of the cross-sections (M_R).
     pub rotary_inertia: bool,
+    /// Which shear coefficient A_s/A the shear deformation uses.
+    pub shear_coefficient: ShearCoefficient,
 }
 
 impl BeamEffects {
-    /// The full Timoshenko beam.
+    /// The full Timoshenko beam, with the paper's shear coefficient.
     pub const TIMOSHENKO: BeamEffects = BeamEffects {
         shear_deformation: true,
         rotary_inertia: true,
+        shear_coefficient: ShearCoefficient::Paper,
     };
+}
+
+/// The shear coefficient κ = A_s/A of a hollow circular section.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShearCoefficient {
+    /// The paper's shear area A_s = A / [10/9 (1 + 1.6 D d / (D² + d²))]
+    /// (Wang et al. 2019, §2.4; independent of ν): 0.9 solid, → 0.5 for a
+    /// thin tube.
+    #[default]
+    Paper,
+    /// Cowper's (1966) κ = 6(1+ν)(1+m²)² / [(7+6ν)(1+m²)² + (20+12ν)m²],
+    /// m = d/D, ν from E and G: the common open rotordynamics codes' choice
+    /// (0.886 solid at ν = 0.3, → 2(1+ν)/(4+3ν) for a thin tube).
+    Cowper,
 }
 
 impl BeamSection {
@@ -67,11 +86,20 @@ impl BeamSection {
         std::f64::consts::PI * (d_o.powi(4) - d_i.powi(4)) / 64.0
     }
 
-    /// Shear coefficient A_s/A of a hollow circular section (Hutchinson's
-    /// form used in MODEL.md §3): 0.9 solid, → 0.5 for a thin tube.
+    /// Shear coefficient A_s/A of the section, by [`ShearCoefficient`].
     pub fn shear_coefficient(&self) -> f64 {
         let (d_o, d_i) = (self.outer_diameter, self.inner_diameter);
-        1.0 / ((10.0 / 9.0) * (1.0 + 1.6 * d_o * d_i / (d_o * d_o + d_i * d_i)))
+        match self.effects.shear_coefficient {
+            ShearCoefficient::Paper => {
+                1.0 / ((10.0 / 9.0) * (1.0 + 1.6 * d_o * d_i / (d_o * d_o + d_i * d_i)))
+            }
+            ShearCoefficient::Cowper => {
+                let nu = self.youngs_modulus / (2.0 * self.shear_modulus) - 1.0;
+                let m2 = (d_i / d_o).powi(2);
+                let p = (1.0 + m2).powi(2);
+                6.0 * (1.0 + nu) * p / ((7.0 + 6.0 * nu) * p + (20.0 + 12.0 * nu) * m2)
+            }
+        }
     }
 
     /// Shear deformation parameter Φ = 12 E I / (G A_s l²) (dimensionless);

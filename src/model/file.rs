@@ -11,6 +11,8 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use crate::fe::beam::ShearCoefficient;
+
 /// A whole model file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -83,6 +85,9 @@ pub struct ComponentSpec {
     /// Rotary inertia of the cross-sections (default true).
     #[serde(default = "yes")]
     pub rotary_inertia: bool,
+    /// Shear coefficient of the sections: `paper` (default) or `cowper`.
+    #[serde(default)]
+    pub shear_coefficient: ShearCoefficient,
 }
 
 fn yes() -> bool {

@@ -135,6 +135,7 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
                     effects: BeamEffects {
                         shear_deformation: comp.shear_deformation,
                         rotary_inertia: comp.rotary_inertia,
+                        shear_coefficient: comp.shear_coefficient,
                     },
                 });
                 z += l;

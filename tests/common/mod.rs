@@ -20,23 +20,27 @@ pub fn model(text: &str) -> Model {
 /// A uniform solid steel beam of `elements` elements, undamped, as a
 /// static (non-rotating) component, with the given extra TOML appended.
 pub fn uniform_beam(length: f64, diameter: f64, elements: usize, extra: &str) -> Model {
-    beam_with_effects(length, diameter, elements, "", extra)
+    hollow_beam(length, diameter, 0.0, elements, "", extra)
 }
 
 /// The same beam as an Euler–Bernoulli beam: no shear, no rotary inertia.
 pub fn euler_bernoulli_beam(length: f64, diameter: f64, elements: usize, extra: &str) -> Model {
-    beam_with_effects(
+    hollow_beam(
         length,
         diameter,
+        0.0,
         elements,
         "shear_deformation = false\nrotary_inertia = false",
         extra,
     )
 }
 
-fn beam_with_effects(
+/// A uniform tube (`inner` 0: solid) with the component lines `effects`
+/// (e.g. `shear_coefficient = "cowper"`) and `extra` TOML appended.
+pub fn hollow_beam(
     length: f64,
-    diameter: f64,
+    outer: f64,
+    inner: f64,
     elements: usize,
     effects: &str,
     extra: &str,
@@ -56,7 +60,8 @@ material = "steel"
 [[components.sections]]
 elements = {elements}
 length = {length}
-outer_diameter = {diameter}
+outer_diameter = {outer}
+inner_diameter = {inner}
 [damping]
 kind = "rayleigh"
 alpha = 0.0
