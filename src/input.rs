@@ -158,6 +158,26 @@ impl Checker {
         }
     }
 
+    /// The item of `items` named `name` (by `name_of`), or an error at
+    /// `path` listing every name after `what` (e.g. "one of the disks").
+    pub fn named<'a, T>(
+        &self,
+        path: &str,
+        name: &str,
+        items: &'a [T],
+        name_of: impl Fn(&T) -> &str,
+        what: &str,
+    ) -> Result<&'a T, InputError> {
+        items.iter().find(|t| name_of(t) == name).ok_or_else(|| {
+            let names: Vec<&str> = items.iter().map(&name_of).collect();
+            self.fail(
+                path,
+                &format!("\"{name}\""),
+                &format!("{what} [{}]", names.join(", ")),
+            )
+        })
+    }
+
     /// A finite number.
     pub fn finite(&self, path: &str, v: f64) -> Result<(), InputError> {
         if v.is_finite() {

@@ -388,14 +388,13 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         "0 ≤ fraction ≤ 1",
     )?;
     for (i, u) in f.unbalance.iter().enumerate() {
-        if !model.disks.iter().any(|d| d.name == u.disk) {
-            let names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
-            return Err(c.fail(
-                &format!("unbalance[{i}].disk"),
-                &format!("\"{}\"", u.disk),
-                &format!("one of the disks [{}]", names.join(", ")),
-            ));
-        }
+        c.named(
+            &format!("unbalance[{i}].disk"),
+            &u.disk,
+            &model.disks,
+            |d| &d.name,
+            "one of the disks",
+        )?;
         u.eccentricity.check(
             &c,
             &format!("unbalance[{i}].eccentricity"),
@@ -412,14 +411,13 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         )?;
     }
     let r = &f.rub;
-    if !model.blade_rows.iter().any(|b| b.name == r.blade_row) {
-        let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
-        return Err(c.fail(
-            "rub.blade_row",
-            &format!("\"{}\"", r.blade_row),
-            &format!("one of the blade rows [{}]", names.join(", ")),
-        ));
-    }
+    c.named(
+        "rub.blade_row",
+        &r.blade_row,
+        &model.blade_rows,
+        |b| &b.name,
+        "one of the blade rows",
+    )?;
     let casing = c.node("rub.casing_node", r.casing_node, model.node_count())?;
     if model.component_of(casing).spool.is_some() {
         return Err(c.fail(

@@ -453,21 +453,16 @@ impl Scenario {
         let op = file.operating;
         c.positive("operating.speed_rpm", op.speed_rpm, "rpm")?;
         c.positive("operating.ratio", op.ratio, "κ = Ω2/Ω1")?;
-        let disk_names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
         let mut unbalance = Vec::new();
         for (i, u) in file.unbalance.iter().enumerate() {
             let at = format!("unbalance[{i}]");
-            let disk = model
-                .disks
-                .iter()
-                .find(|d| d.name == u.disk)
-                .ok_or_else(|| {
-                    c.fail(
-                        &format!("{at}.disk"),
-                        &format!("\"{}\"", u.disk),
-                        &format!("one of the disks [{}]", disk_names.join(", ")),
-                    )
-                })?;
+            let disk = c.named(
+                &format!("{at}.disk"),
+                &u.disk,
+                &model.disks,
+                |d| &d.name,
+                "one of the disks",
+            )?;
             c.non_negative(&format!("{at}.eccentricity"), u.eccentricity, "m")?;
             c.finite(&format!("{at}.phase_deg"), u.phase_deg)?;
             let speed_factor = match model.component_of(disk.node).spool {
@@ -581,18 +576,13 @@ impl Scenario {
 }
 
 fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError> {
-    let row = model
-        .blade_rows
-        .iter()
-        .find(|b| b.name == r.blade_row)
-        .ok_or_else(|| {
-            let names: Vec<&str> = model.blade_rows.iter().map(|b| b.name.as_str()).collect();
-            c.fail(
-                "rub.blade_row",
-                &format!("\"{}\"", r.blade_row),
-                &format!("one of the blade rows [{}]", names.join(", ")),
-            )
-        })?;
+    let row = c.named(
+        "rub.blade_row",
+        &r.blade_row,
+        &model.blade_rows,
+        |b| &b.name,
+        "one of the blade rows",
+    )?;
     let casing_node = c.node("rub.casing_node", r.casing_node, model.node_count())?;
     if model.component_of(casing_node).spool.is_some() {
         return Err(c.fail(

@@ -356,16 +356,13 @@ pub(crate) fn check_transients(
     }
     for (i, p) in unbalance_steps.iter().enumerate() {
         let at = format!("unbalance_steps[{i}]");
-        let names: Vec<&str> = model.disks.iter().map(|d| d.name.as_str()).collect();
-        let disk = (model.disks.iter())
-            .find(|d| d.name == p.disk)
-            .ok_or_else(|| {
-                c.fail(
-                    &format!("{at}.disk"),
-                    &format!("\"{}\"", p.disk),
-                    &format!("one of the disks [{}]", names.join(", ")),
-                )
-            })?;
+        let disk = c.named(
+            &format!("{at}.disk"),
+            &p.disk,
+            &model.disks,
+            |d| &d.name,
+            "one of the disks",
+        )?;
         out.push(Transient::UnbalanceStep {
             node: disk.node,
             moment: disk.mass
