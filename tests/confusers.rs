@@ -243,3 +243,43 @@ fn a_bows_elastic_force_is_internal_and_shows_at_1x() {
     println!("1x line: straight {a:.4e}, bowed {b:.4e} m/s²");
     assert!((b - a).abs() > 0.05 * a);
 }
+
+/// `Confuser::keys` (the keys every recording carries) and the values
+/// `Confuser::draw` writes are two lists: on the default scenario's first
+/// draws of each confuser class, the `confuser.<class>.*` keys holding a
+/// value are exactly that class's keys, and every other confuser's are
+/// `none`.
+#[test]
+fn each_confuser_draws_exactly_its_listed_keys() {
+    use rubsim::dataset::confusers::Confuser;
+    use rubsim::dataset::{Class, DatasetScenario, draw};
+    let scenario = DatasetScenario::load(Path::new("scenarios/default.toml")).unwrap();
+    let mut seen = Vec::new();
+    for index in 0..200 {
+        let d = draw(&scenario, index).unwrap();
+        let Class::Confuser(confuser) = d.class else {
+            continue;
+        };
+        for other in Confuser::ALL {
+            let mut listed = other.keys();
+            listed.sort();
+            let prefix = format!("confuser.{}.", other.name());
+            let present: Vec<&String> = (d.parameters.keys())
+                .filter(|k| k.starts_with(&prefix))
+                .collect();
+            assert_eq!(present, listed.iter().collect::<Vec<_>>(), "index {index}");
+            let drawn = listed.iter().all(|k| d.parameters[k] != "none");
+            let sentinel = listed.iter().all(|k| d.parameters[k] == "none");
+            assert!(
+                if other == confuser { drawn } else { sentinel },
+                "index {index}: {} keys in a {} draw",
+                other.name(),
+                confuser.name()
+            );
+        }
+        if !seen.contains(&confuser) {
+            seen.push(confuser);
+        }
+    }
+    assert_eq!(seen.len(), Confuser::ALL.len(), "{seen:?}");
+}
