@@ -1,4 +1,4 @@
-//! Global matrices of a model (MODEL.md §3–4, §6): mass M, stiffness K,
+//! Global matrices of a model (Wang et al. 2019, Section 2.4): mass M, stiffness K,
 //! stationary damping C and one gyroscopic matrix per spool, so that
 //!
 //! `M ü + (C + Ω1 G_inner + Ω2 G_outer) u̇ + K u = f`.

@@ -1,10 +1,10 @@
-//! Timoshenko beam element with 4 DOF per node (MODEL.md §3).
+//! Timoshenko beam element with 4 DOF per node (Wang et al. 2019, Section 2.4).
 //!
 //! Element DOF order `[x1, y1, θa1, θb1, x2, y2, θa2, θb2]`, where θa is the
 //! rotation about x (θa = −∂y/∂z, it pairs with y) and θb the rotation about
 //! y (θb = ∂x/∂z, it pairs with x). All matrices are built for the x–θb plane
 //! and mapped to the y–θa plane by the sign flip `S = diag(1, −1, 1, −1)`,
-//! which is exactly how the two planes of MODEL.md §3 differ.
+//! which is exactly how the two planes of the paper's element matrices differ.
 
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};

@@ -1,6 +1,6 @@
 //! Dual-spool sideband bands: MATLAB's `faultBands` / `faultBandMetrics`
 //! generalised to a carrier family k·F_imp modulated at a spool-difference
-//! spacing Δ = |f2 − f1| / q. For the DRBC model (MODEL.md §7) q = N gives
+//! spacing Δ = |f2 − f1| / q. For the DRBC model (Wang et al. 2019, Section 3) q = N gives
 //! the (f2 − f1)/N family around N·f1 (κ = 1.6: Δ = 4 Hz) and q = 1 the
 //! f2 − f1 family (κ = 1.1: Δ = 4 Hz).
 //!

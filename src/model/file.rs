@@ -130,7 +130,7 @@ pub struct DiskSpec {
     pub material: String,
 }
 
-/// N identical blades lumped as point masses at one radius (MODEL.md §4).
+/// N identical blades lumped as point masses at one radius (Wang et al. 2019, Section 2.4).
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BladeRowSpec {

@@ -311,7 +311,7 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     })
 }
 
-/// Rigid disk of outer diameter D, bore d and thickness h (MODEL.md §4):
+/// Rigid disk of outer diameter D, bore d and thickness h (Wang et al. 2019, Section 2.4):
 /// m = ρπ(R² − r²)h, I_p = m(R² + r²)/2, I_d = m(3(R² + r²) + h²)/12.
 fn disk_inertia(
     name: &str,

@@ -1,4 +1,4 @@
-//! The blade-casing rub model (MODEL.md §5): clearance with local casing
+//! The blade-casing rub model (Wang et al. 2019, Sections 2.2–2.3): clearance with local casing
 //! dents, blade tip offsets and clearance closure over time, and the
 //! Hunt–Crossley normal force with Coulomb friction acting
 //! between the blade tips and the casing. Pure functions of the kinematics,
