@@ -59,3 +59,16 @@ def test_command_line_digest(dataset):
     lines = [json.loads(l) for l in out.stdout.splitlines()]
     assert len(lines) == len(read_manifest(dataset)) + 1
     assert lines[-1]["shape"] == [2 * (len(lines) - 1), 4, 4096]
+
+
+def test_a_class_this_package_does_not_know_is_named(dataset, tmp_path):
+    # A dataset of a newer rubsim with a class the package lacks: refused
+    # naming the manifest and the class, not an IndexError later.
+    import pytest
+
+    (tmp_path / "dataset.json").write_text((dataset / "dataset.json").read_text())
+    rows = read_manifest(dataset)
+    rows[0]["class"] = "rub_spiral"
+    (tmp_path / "manifest.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    with pytest.raises(ValueError, match=r"manifest\.jsonl: class 'rub_spiral': allowed: healthy"):
+        Dataset(tmp_path)

@@ -109,6 +109,12 @@ class Dataset:
         self.verify = verify
         self.channels = [s["name"] for s in self.info["scenario"]["sensors"]]
         self.labels = {k: np.array([r.get(k, 0) for r in self.rows], t) for k, t in LABEL_FIELDS.items()}
+        unknown = sorted({str(c) for c in self.labels["class"]} - set(CLASSES))
+        if unknown:
+            raise ValueError(
+                f"{os.path.join(self.directory, MANIFEST)}: class {unknown[0]!r}: allowed: "
+                f"{', '.join(CLASSES)} (a dataset of a newer rubsim: update this package)"
+            )
         self.labels["class_id"] = np.array([CLASSES.index(c) for c in self.labels["class"]], np.int64)
         # 1 for the rub classes, 0 for healthy and every confuser
         self.labels["rub"] = np.array([c.startswith("rub_") for c in self.labels["class"]], np.int64)
