@@ -157,7 +157,7 @@ fn merge_refuses_incomplete_or_overlapping_shards() {
 
 /// Fault draws of a dataset scenario that describe no fault: a closure
 /// whose duration is not positive (it would end before it starts), a
-/// defective bearing without rolling elements. (Tip offsets are drawn one
+/// defective bearing without rolling elements, no fault draw allowed. (Tip offsets are drawn one
 /// per blade here; too many given offsets is `rubsim simulate`'s case,
 /// tests/simulate_cli.rs.) Each names the file and the field; nothing is
 /// written.
@@ -177,6 +177,12 @@ fn impossible_fault_draws_are_named_and_write_nothing() {
             "elements = 8\nelement_diameter = 6.75e-3",
             "elements = 0\nelement_diameter = 6.75e-3",
             "elements",
+        ),
+        (
+            "redraws",
+            "max_clipped_fraction = 1.0e-4",
+            "max_clipped_fraction = 1.0e-4\nmax_fault_draws = 0",
+            "max_fault_draws",
         ),
     ] {
         assert!(text.contains(from), "{name}: the default changed");

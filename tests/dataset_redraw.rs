@@ -100,11 +100,14 @@ fn a_diverging_rub_draw_is_drawn_again() {
 fn a_rub_that_always_diverges_fails_naming_the_recording() {
     let dir = scratch_dir("dataset_redraw_fails");
     let path = fig17_scenario(&dir, "0.3", &[]);
+    // 8 draws, not the default 32: each diverging draw costs a whole run.
+    let text = fs::read_to_string(&path).unwrap();
+    fs::write(&path, format!("max_fault_draws = 8\n{text}")).unwrap();
     let d = DatasetScenario::load(&path).unwrap();
     let err = record(&d, 3).unwrap_err().to_string();
     println!("{err}");
     assert!(
-        err.contains("recording 3") && err.contains("8 fault draws"),
+        err.contains("recording 3") && err.contains("8 fault draws in a row (max_fault_draws)"),
         "{err}"
     );
     assert!(err.contains("blow-up") || err.contains("growing"), "{err}");
@@ -151,4 +154,19 @@ fn a_penetration_deeper_than_the_clearance_is_drawn_again() {
     };
     let row = Row::new(&rec, file, None, 0, Split::Train).unwrap();
     assert_eq!(row.fault_draw.to_string(), rec.label["fault_draw"]);
+}
+
+/// Recording 759 of the default scenario (a loose mount) grows on its
+/// first 8 fault draws: with at most 8 a 1000-recording default build
+/// failed there. The default `max_fault_draws` (32) keeps a later draw.
+#[test]
+fn the_default_scenario_redraws_past_eight_draws() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
+    assert_eq!(d.file.max_fault_draws, 32);
+    let rec = record(&d, 759).unwrap();
+    println!("{:?}", rec.label);
+    assert_eq!(rec.label["class"], "mount_looseness");
+    let kept: u64 = rec.label["fault_draw"].parse().unwrap();
+    assert!(kept >= 8, "fault draw {kept}");
 }

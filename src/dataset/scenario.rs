@@ -57,11 +57,23 @@ pub struct DatasetFile {
     /// sensor range is too small for the engine's levels).
     #[serde(default = "default_max_clipped_fraction")]
     pub max_clipped_fraction: f64,
+    /// Fault draws tried per recording before the run fails (≥ 1): a fault
+    /// draw whose response is not steady and valid is drawn again.
+    #[serde(default = "default_max_fault_draws")]
+    pub max_fault_draws: u64,
 }
 
 /// 1e-4: 5 samples of a 2 s, 25.6 kHz channel.
 fn default_max_clipped_fraction() -> f64 {
     1e-4
+}
+
+/// 32: the default scenario redraws about a third of its rub and loose-mount
+/// draws (105 redraws for 600 recordings); one recording of 1000 (759, a
+/// loose mount) needed more than 8, and 0.36^32 ≈ 6e-15 leaves a run of
+/// 10^5 recordings safe unless a build cannot respond steadily at all.
+fn default_max_fault_draws() -> u64 {
+    32
 }
 
 fn default_per_build() -> u64 {
@@ -387,6 +399,9 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
         1.0,
         "0 ≤ fraction ≤ 1",
     )?;
+    if f.max_fault_draws == 0 {
+        return Err(c.fail("max_fault_draws", "0", "a whole number ≥ 1"));
+    }
     for (i, u) in f.unbalance.iter().enumerate() {
         c.named(
             &format!("unbalance[{i}].disk"),
