@@ -10,11 +10,17 @@ use super::filter_bank::FilterBank;
 use super::framing::Framing;
 use super::impact::{harmonic_lines, impact_frequency};
 use super::kurtogram::fast_kurtogram;
-use super::orders::{Order, SpoolSpeed, order_line};
+use super::octave_bands::octave_indicators;
+use super::order_tracking::{AngleSignal, ShaftAngle};
+use super::orders::{Order, SpoolSpeed};
 use super::spectrum::{FrequencyBand, Spectrum};
 use super::time_domain::TimeFeatures;
 use super::welch::{Psd, WelchConfig};
 use super::window::Window;
+
+/// Orders kept by the angular resampling of the order features, over the
+/// highest order read: room for the search band and the low-pass edge.
+const ORDER_HEADROOM: f64 = 1.5;
 
 /// What is known about the machine and how to analyse. All optional: each
 /// missing item drops the features that need it (the column set depends on
@@ -122,9 +128,16 @@ pub fn extract(signal: &[f64], sample_rate_hz: f64, ctx: &Context) -> Result<Fea
     push_time(&mut out, signal, unit)?;
     let spectrum = Spectrum::new(signal, sample_rate_hz, s.window)?;
     push_spectrum(&mut out, signal, sample_rate_hz, &spectrum, ctx)?;
-    let impact_hz = push_envelope_and_impact(&mut out, signal, sample_rate_hz, &spectrum, ctx)?;
+    let bank = FilterBank::new(signal, sample_rate_hz)?;
+    push_octaves(
+        &mut out,
+        &bank,
+        s.kurtogram_top_fraction * sample_rate_hz,
+        unit,
+    );
+    let impact_hz = push_envelope_and_impact(&mut out, &bank, &spectrum, ctx)?;
     push_sidebands(&mut out, sample_rate_hz, &spectrum, ctx, impact_hz)?;
-    push_orders(&mut out, sample_rate_hz, &spectrum, ctx)?;
+    push_orders(&mut out, &bank, ctx)?;
     Ok(out)
 }
 
@@ -203,24 +216,49 @@ fn push_spectrum(
     Ok(())
 }
 
+/// Pushes each octave band's mean square, spectral kurtosis and burst
+/// ratio, bands reaching above `top_hz` (Hz) cut there.
+fn push_octaves(out: &mut FeatureSet, bank: &FilterBank, top_hz: f64, unit: &str) {
+    for (centre, b) in octave_indicators(bank, top_hz) {
+        let name = format!("octave_{centre}hz");
+        out.push(
+            format!("{name}_power"),
+            crate::units::squared(unit),
+            format!("mean square in the octave band centred on {centre} Hz"),
+            b.power,
+        );
+        out.push(
+            format!("{name}_kurtosis"),
+            "1",
+            "spectral kurtosis of that band's analytic signal (Gaussian 0)",
+            b.kurtosis,
+        );
+        out.push(
+            format!("{name}_burst"),
+            "1",
+            "ln(max / median) of that band's energy over frames of max(10 ms, 16 / bandwidth)",
+            b.burst,
+        );
+    }
+}
+
 /// Pushes the envelope band, the impact frequency and its lines; returns the
 /// estimated impact frequency (Hz).
 fn push_envelope_and_impact(
     out: &mut FeatureSet,
-    signal: &[f64],
-    fs: f64,
+    bank: &FilterBank,
     spectrum: &Spectrum,
     ctx: &Context,
 ) -> Result<f64> {
     let s = &ctx.settings;
     let unit = ctx.signal_unit.as_str();
-    let bank = FilterBank::new(signal, fs)?;
+    let fs = bank.sample_rate_hz();
     let expected_hz = (ctx.blade_count.zip(ctx.inner_spool_hz)).map(|(n, f1)| n as f64 * f1);
     let band = match s.envelope_band {
         Some(band) => FrequencyBand::new("envelope_band", band.low_hz, band.high_hz, fs)?,
         None => {
             let top_hz = s.kurtogram_top_fraction * fs;
-            let k = fast_kurtogram(&bank, s.kurtogram_max_level, top_hz)?;
+            let k = fast_kurtogram(bank, s.kurtogram_max_level, top_hz)?;
             out.push(
                 "kurtogram_centre_frequency",
                 "Hz",
@@ -241,7 +279,7 @@ fn push_envelope_and_impact(
             );
             let prominent = match expected_hz {
                 Some(f0) => prominent_band(
-                    &bank,
+                    bank,
                     f0,
                     s.harmonics,
                     s.kurtogram_max_level,
@@ -273,7 +311,7 @@ fn push_envelope_and_impact(
     let df = bank.resolution_hz();
     let top_hz =
         s.harmonics as f64 * (1.0 + s.harmonic_band_fraction) * (search.high_hz + 2.0 * df);
-    let envelope = envelope_spectrum(&bank, &band, s.window, top_hz + 2.0 * df)?;
+    let envelope = envelope_spectrum(bank, &band, s.window, top_hz + 2.0 * df)?;
     let impact = impact_frequency(&envelope, &search, s.harmonics)?;
     let f = impact.frequency_hz;
     out.push(
@@ -433,9 +471,15 @@ fn push_sidebands(
     Ok(())
 }
 
-fn push_orders(out: &mut FeatureSet, fs: f64, spectrum: &Spectrum, ctx: &Context) -> Result<()> {
+/// Order lines of each spool with a tach, read from the order spectrum of
+/// the record resampled to that spool's angle (computed order tracking),
+/// so they stay on their bins when the speed drifts; the search half-width
+/// is `order_half_width_hz` at the mean speed, in orders.
+fn push_orders(out: &mut FeatureSet, bank: &FilterBank, ctx: &Context) -> Result<()> {
     let unit = ctx.signal_unit.as_str();
     let tachs = [("inner", &ctx.inner_tach_s), ("outer", &ctx.outer_tach_s)];
+    let orders = Order::standard(ctx.blade_count);
+    let highest = orders.iter().map(Order::value).fold(0.0, f64::max);
     for (spool, pulses) in tachs {
         let Some(pulses) = pulses else { continue };
         let name: &'static str = if spool == "inner" {
@@ -456,19 +500,19 @@ fn push_orders(out: &mut FeatureSet, fs: f64, spectrum: &Spectrum, ctx: &Context
             format!("std / mean of per-revolution {spool} speeds"),
             speed.variation,
         );
-        for order in Order::standard(ctx.blade_count) {
-            let line = order_line(
-                spectrum,
-                fs,
-                speed.mean_hz,
-                order,
-                ctx.settings.order_half_width_hz,
-            )?;
+        let angle = ShaftAngle::from_pulses(name, pulses)?;
+        let resampled = AngleSignal::from_bank(bank, &angle, ORDER_HEADROOM * highest)?;
+        let spectrum = resampled.order_spectrum(ctx.settings.window)?;
+        let half_width = ctx.settings.order_half_width_hz / speed.mean_hz;
+        for order in &orders {
+            let line = spectrum.line(order.value(), half_width)?;
             let label = order.label();
             out.push(
                 format!("order_{spool}_{label}_amplitude"),
                 unit,
-                format!("amplitude at order {label} of the {spool} spool"),
+                format!(
+                    "amplitude at order {label} of the {spool} spool (order spectrum of the record resampled to its angle)"
+                ),
                 line.amplitude,
             );
         }

@@ -87,6 +87,36 @@ impl FilterBank {
         (envelope, len as f64 * self.resolution_hz())
     }
 
+    /// The record low-passed (signal unit, mean removed), and its sample
+    /// rate (Hz): bins below `pass_hz` kept, bins above `stop_hz` zeroed, a
+    /// raised-cosine taper between (zero phase; no ringing from a brick
+    /// wall's sharp edge). The rate is the lowest 2^a 3^b 5^c multiple of
+    /// the bin spacing that puts `stop_hz` at most at `max_fraction` of it
+    /// (the full rate at most): the samples are exactly those of the
+    /// filtered record at that rate, from an inverse FFT that short. The
+    /// anti-alias step of computed order tracking.
+    pub fn low_passed(&self, pass_hz: f64, stop_hz: f64, max_fraction: f64) -> (Vec<f64>, f64) {
+        let df = self.resolution_hz();
+        let len = next_smooth((stop_hz / (max_fraction * df)).ceil() as usize).min(self.len);
+        let mut analytic = vec![Complex::new(0.0, 0.0); len];
+        let kept = self.bins.len().min(len.div_ceil(2));
+        for (k, (z, bin)) in analytic.iter_mut().zip(&self.bins[..kept]).enumerate() {
+            let f = k as f64 * df;
+            let gain = if f <= pass_hz {
+                1.0
+            } else if f >= stop_hz {
+                0.0
+            } else {
+                0.5 * (1.0 + (std::f64::consts::PI * (f - pass_hz) / (stop_hz - pass_hz)).cos())
+            };
+            *z = bin * (gain * sides(k, self.len));
+        }
+        inverse_in_place(&mut analytic);
+        let scale = 1.0 / self.len as f64;
+        let samples = analytic.iter().map(|z| z.re * scale).collect();
+        (samples, len as f64 * df)
+    }
+
     /// The band of `bins` as a complex baseband signal (unscaled), written
     /// into `out`: one sample per bin, zero-padded to the next 2^a 3^b 5^c
     /// length (at most a few % more samples, slightly oversampled) so the

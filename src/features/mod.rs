@@ -8,7 +8,12 @@
 //!   envelope, envelope spectrum, fast kurtogram; [`band_choice`]: the
 //!   envelope band where the expected impact lines stand out most.
 //! - [`impact`]: impact frequency and its harmonics; [`bands`]: dual-spool
-//!   sideband bands and energy ratios; [`orders`]: tach-based order lines.
+//!   sideband bands and energy ratios; [`orders`]: order labels and tach
+//!   speeds; [`order_tracking`]: shaft angle from the tach, angular
+//!   resampling and order spectra (computed order tracking).
+//! - [`waterfall`]: short-time spectra and order-tracked maps against time.
+//! - [`octave_bands`]: mean square, spectral kurtosis and burst ratio per
+//!   octave band.
 //! - [`time_domain`]: RMS, kurtosis, crest factor and kin; [`framing`]:
 //!   per-window frames.
 //! - [`extract()`]: all of them into a [`FeatureSet`]; [`table`]: CSV and
@@ -26,6 +31,8 @@ pub mod filter_bank;
 pub mod framing;
 pub mod impact;
 pub mod kurtogram;
+pub mod octave_bands;
+pub mod order_tracking;
 pub mod orders;
 pub mod peaks;
 pub mod recording_rows;
@@ -34,6 +41,7 @@ pub mod spectrum;
 pub mod synthetic;
 pub mod table;
 pub mod time_domain;
+pub mod waterfall;
 pub mod welch;
 pub mod window;
 

@@ -1,11 +1,9 @@
-//! Order features at constant speed: the spool speed is estimated from
-//! once-per-revolution tach pulses, and order o is read as the largest
-//! (interpolated) spectral line within ± `half_width_hz` of o × speed.
-//! No angular resampling (computed order tracking): the speed variation
-//! reported beside it says when the constant-speed reading smears.
+//! Spool orders and speeds from once-per-revolution tach pulses: the
+//! orders the feature table reads (1×, 2×, ½×, ⅓×, N×), the mean speed and
+//! its per-revolution variation. The lines themselves are read from the
+//! order spectrum of [`super::order_tracking`].
 
-use super::error::{FeatureError, Result, check_positive};
-use super::spectrum::{FrequencyBand, Peak, Spectrum};
+use super::error::{FeatureError, Result};
 
 /// Speed of a spool from its tach.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,28 +19,7 @@ impl SpoolSpeed {
     /// From pulse times (s), at least 3, finite and strictly increasing;
     /// `name` names the tach in errors.
     pub fn from_pulses(name: &'static str, pulses_s: &[f64]) -> Result<Self> {
-        if pulses_s.len() < 3 {
-            return Err(FeatureError::TooShort {
-                name,
-                len: pulses_s.len(),
-                min: 3,
-            });
-        }
-        if let Some(index) = pulses_s.iter().position(|t| !t.is_finite()) {
-            return Err(FeatureError::NonFinite {
-                name,
-                index,
-                value: pulses_s[index],
-            });
-        }
-        if let Some(i) = pulses_s.windows(2).position(|w| w[1] <= w[0]) {
-            return Err(FeatureError::NotIncreasing {
-                name,
-                index: i + 1,
-                value: pulses_s[i + 1],
-                previous: pulses_s[i],
-            });
-        }
+        check_pulses(name, pulses_s)?;
         let revolutions = (pulses_s.len() - 1) as f64;
         let mean_hz = revolutions / (pulses_s[pulses_s.len() - 1] - pulses_s[0]);
         let speeds = pulses_s.windows(2).map(|w| 1.0 / (w[1] - w[0]));
@@ -52,6 +29,34 @@ impl SpoolSpeed {
             mean_hz,
             variation: var.sqrt() / mean_of_speeds,
         })
+    }
+}
+
+/// Requires at least 3 pulse times (s), finite and strictly increasing;
+/// `name` names the tach in errors.
+pub(crate) fn check_pulses(name: &'static str, pulses_s: &[f64]) -> Result<()> {
+    if pulses_s.len() < 3 {
+        return Err(FeatureError::TooShort {
+            name,
+            len: pulses_s.len(),
+            min: 3,
+        });
+    }
+    if let Some(index) = pulses_s.iter().position(|t| !t.is_finite()) {
+        return Err(FeatureError::NonFinite {
+            name,
+            index,
+            value: pulses_s[index],
+        });
+    }
+    match pulses_s.windows(2).position(|w| w[1] <= w[0]) {
+        Some(i) => Err(FeatureError::NotIncreasing {
+            name,
+            index: i + 1,
+            value: pulses_s[i + 1],
+            previous: pulses_s[i],
+        }),
+        None => Ok(()),
     }
 }
 
@@ -93,25 +98,4 @@ impl Order {
             format!("{}_{}x", self.numerator, self.denominator)
         }
     }
-}
-
-/// Amplitude of `order` of a spool turning at `speed_hz`, read from
-/// `spectrum` within ± `half_width_hz` (Hz) of order × speed.
-pub fn order_line(
-    spectrum: &Spectrum,
-    sample_rate_hz: f64,
-    speed_hz: f64,
-    order: Order,
-    half_width_hz: f64,
-) -> Result<Peak> {
-    check_positive("spool speed_hz", speed_hz)?;
-    check_positive("order", order.value())?;
-    let name = format!("band of order {} at {speed_hz} Hz", order.label());
-    let band = FrequencyBand::centred(
-        &name,
-        order.value() * speed_hz,
-        half_width_hz,
-        sample_rate_hz,
-    )?;
-    Ok(spectrum.peak(&band))
 }

@@ -7,7 +7,7 @@ use anyhow::{Context as _, anyhow, bail};
 use super::extract::{Context, Settings, extract};
 use super::feature_set::FeatureSet;
 use super::framing::Framing;
-use crate::record::{Recording, Signal};
+use crate::record::{Recording, Signal, SpeedSeries};
 
 /// Shortest frame the extractor accepts (samples).
 const MIN_FRAME_SAMPLES: usize = 64;
@@ -54,18 +54,17 @@ pub struct FeatureRow {
 /// The analysis context of `rec`, from what the measured recording holds
 /// whatever its class: N from the `rubsim.recording` record's `blades`,
 /// f1 and f2 from the mean of the `/speed/lp` and `/speed/hp` series (rpm
-/// / 60), the tach pulses of spools `lp` (inner) and `hp` (outer). The
-/// signal unit is left for the caller.
+/// / 60; per window, [`rows`] takes their time average over the window), the
+/// tach pulses of spools `lp` (inner) and `hp` (outer). The signal unit is
+/// left for the caller.
 pub fn context(rec: &Recording) -> anyhow::Result<Context> {
     let blades: usize = (rec.info.get("blades"))
         .ok_or_else(|| anyhow!("the rubsim.recording record has no 'blades'"))?
         .parse()
         .map_err(|_| anyhow!("rubsim.recording 'blades' is not a whole number"))?;
     let speed_hz = |spool: &str| -> anyhow::Result<f64> {
-        let s = (rec.speeds.iter())
-            .find(|s| s.spool == spool && !s.rpm.is_empty())
-            .ok_or_else(|| anyhow!("no /speed/{spool} series"))?;
-        Ok(s.rpm.iter().sum::<f64>() / s.rpm.len() as f64 / 60.0)
+        (speed_series(rec, spool).and_then(|s| mean_hz(&s.rpm)))
+            .ok_or_else(|| anyhow!("no /speed/{spool} series"))
     };
     let tach = |spool: &str| {
         rec.tach
@@ -81,6 +80,43 @@ pub fn context(rec: &Recording) -> anyhow::Result<Context> {
         outer_tach_s: tach("hp"),
         ..Context::default()
     })
+}
+
+/// The non-empty `/speed/<spool>` series.
+fn speed_series<'a>(rec: &'a Recording, spool: &str) -> Option<&'a SpeedSeries> {
+    (rec.speeds.iter()).find(|s| s.spool == spool && !s.rpm.is_empty())
+}
+
+/// Mean of speeds in rpm, in Hz; None for none.
+fn mean_hz(rpm: &[f64]) -> Option<f64> {
+    (!rpm.is_empty()).then(|| rpm.iter().sum::<f64>() / rpm.len() as f64 / 60.0)
+}
+
+/// Mean speed (Hz) of `spool` over [start, start + duration) (s): the
+/// time average of its speed series (sample k at k / rate) joined by
+/// straight lines and held beyond its ends, so a window's f1 or f2 follows
+/// a run-up without the half-sample lag of a mean of the samples inside.
+fn window_speed_hz(rec: &Recording, spool: &str, start_s: f64, duration_s: f64) -> Option<f64> {
+    let s = speed_series(rec, spool)?;
+    let rate = s.sample_rate_hz;
+    let rpm_at = |t: f64| {
+        let u = (t * rate).clamp(0.0, (s.rpm.len() - 1) as f64);
+        let k = (u.floor() as usize).min(s.rpm.len().saturating_sub(2));
+        let w = u - k as f64;
+        s.rpm[k] * (1.0 - w) + s.rpm.get(k + 1).map_or(0.0, |next| next * w)
+    };
+    let end_s = start_s + duration_s;
+    let inside = ((start_s * rate).floor() as usize + 1..)
+        .map(|k| k as f64 / rate)
+        .take_while(|&t| t < end_s);
+    let knots: Vec<f64> = std::iter::once(start_s)
+        .chain(inside)
+        .chain(std::iter::once(end_s))
+        .collect();
+    let area: f64 = (knots.windows(2))
+        .map(|w| 0.5 * (rpm_at(w[0]) + rpm_at(w[1])) * (w[1] - w[0]))
+        .sum();
+    Some(area / duration_s / 60.0)
 }
 
 /// The label value of `key`, or empty when the recording has no label
@@ -129,13 +165,14 @@ pub fn rows(
             window_start_s: 0.0,
             window_duration_s: signal.samples.len() as f64 / signal.sample_rate_hz,
         };
-        channel_rows(signal, &ctx, key, windowing, &mut out)
+        channel_rows(rec, signal, &ctx, key, windowing, &mut out)
             .with_context(|| format!("channel {}", signal.name))?;
     }
     Ok(out)
 }
 
 fn channel_rows(
+    rec: &Recording,
     signal: &Signal,
     ctx: &Context,
     key: RowKey,
@@ -160,6 +197,8 @@ fn channel_rows(
         let start_s = (index * framing.hop) as f64 / fs;
         let duration_s = framing.frame_len as f64 / fs;
         let window_ctx = Context {
+            inner_spool_hz: window_speed_hz(rec, "lp", start_s, duration_s).or(ctx.inner_spool_hz),
+            outer_spool_hz: window_speed_hz(rec, "hp", start_s, duration_s).or(ctx.outer_spool_hz),
             inner_tach_s: ctx
                 .inner_tach_s
                 .as_deref()

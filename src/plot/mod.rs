@@ -5,9 +5,11 @@
 
 mod campbell;
 mod response;
+pub mod waterfall;
 
 pub use campbell::CampbellFigure;
 pub use response::{LineFigure, Series, SpectrumFigure};
+pub use waterfall::{WaterfallFigure, WaterfallInput};
 
 use std::path::Path;
 use std::sync::Once;
