@@ -8,6 +8,11 @@ pub fn rad_per_s_from_rpm(rpm: f64) -> f64 {
     rpm * TAU / 60.0
 }
 
+/// rad/s → rpm.
+pub fn rpm_from_rad_per_s(omega: f64) -> f64 {
+    omega * 60.0 / TAU
+}
+
 /// rpm → rotation frequency in Hz.
 pub fn hz_from_rpm(rpm: f64) -> f64 {
     rpm / 60.0

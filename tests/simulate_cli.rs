@@ -45,6 +45,10 @@ fn simulate_writes_plots_and_a_peak_table() {
     for f in ["summary.json", "spectrum.png", "waveform.png", "orbit.png"] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    assert!(
+        !out.join("waterfall.png").exists(),
+        "a constant speed draws no waterfall"
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let y = summary["channels"]
@@ -72,6 +76,41 @@ fn simulate_writes_plots_and_a_peak_table() {
         })
         .collect();
     assert!(leftovers.is_empty());
+}
+
+/// A healthy run-up (the κ = 1.6 paper case, 2000 → 2900 rpm in 2 s) also
+/// draws its waterfall, and the summary counts each spool's tach pulses,
+/// one per whole turn: θ(T)/2π = (2000 + 2900)/2/60 · 2 = 81.67 inner
+/// revolutions, 130.67 outer.
+#[test]
+fn a_run_up_writes_its_waterfall() {
+    let dir = tmp("runup");
+    let text = std::fs::read_to_string("scenarios/paper_fig09_healthy_k1.6.toml").unwrap();
+    let text = text.replace("duration = 4.0", "duration = 2.0").replace(
+        "ratio = 1.6",
+        "ratio = 1.6\n\n[operating.profile]\nkind = \"ramp\"\nfrom_rpm = 2000.0\nto_rpm = 2900.0\nstart_s = 0.0\nend_s = 2.0",
+    );
+    let scenario = dir.join("runup.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.join("out");
+    let run = simulate(&scenario, &out);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let png = std::fs::read(out.join("waterfall.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 50_000,
+        "{} bytes",
+        png.len()
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let pulses: Vec<u64> = (summary["spools"].as_array().unwrap().iter())
+        .map(|s| s["tach_pulses"].as_u64().unwrap())
+        .collect();
+    assert_eq!(pulses, [81, 130]);
 }
 
 /// A tone at node NODE, inserted before `[rub]`.
@@ -189,5 +228,103 @@ fn bad_scenarios_are_refused_and_write_nothing() {
         assert!(stderr.contains(expect), "{name}: {stderr}");
         assert!(!stderr.contains("panicked"), "{name}: {stderr}");
         assert!(!out.join("summary.json").exists(), "{name}: wrote output");
+    }
+}
+
+#[test]
+fn bad_speed_profiles_are_refused_and_write_nothing() {
+    let profile = |lines: &str| format!("ratio = 1.6\n\n[operating.profile]\n{lines}");
+    let ramp = |from: f64, to: f64, start: f64, end: f64| {
+        profile(&format!(
+            "kind = \"ramp\"\nfrom_rpm = {from:?}\nto_rpm = {to:?}\nstart_s = {start:?}\nend_s = {end:?}"
+        ))
+    };
+    let background = BACKGROUND.replace("RMS", "5.0").replace("TOP", "9000.0");
+    for (name, edits, expect) in [
+        (
+            "profile_times",
+            vec![(
+                "ratio = 1.6",
+                profile("kind = \"table\"\npoints = [[0.0, 2000.0], [2.0, 3000.0], [1.5, 2500.0]]"),
+            )],
+            "field `operating.profile.points[2][0]` = 1.5: allowed: a time after the previous point's (2 s)",
+        ),
+        (
+            "profile_negative_speed",
+            vec![("ratio = 1.6", ramp(-100.0, 3000.0, 0.0, 1.0))],
+            "field `operating.profile.from_rpm` = -100",
+        ),
+        (
+            "profile_negative_table_speed",
+            vec![(
+                "ratio = 1.6",
+                profile("kind = \"table\"\npoints = [[0.0, 2000.0], [1.0, -5.0]]"),
+            )],
+            "field `operating.profile.points[1][1]` = -5",
+        ),
+        (
+            "profile_end_before_start",
+            vec![("ratio = 1.6", ramp(1000.0, 3000.0, 1.0, 0.5))],
+            "field `operating.profile.end_s` = 0.5: allowed: a time after operating.profile.start_s",
+        ),
+        (
+            "profile_acceleration",
+            vec![("ratio = 1.6", ramp(0.0, 20000.0, 0.0, 0.001))],
+            "field `operating.profile` = a speed change of",
+        ),
+        (
+            "profile_drift_percent",
+            vec![(
+                "ratio = 1.6",
+                profile("kind = \"drift\"\npercent = 50.0\nbandwidth_hz = 1.0\nseed = 1"),
+            )],
+            "field `operating.profile.percent` = 50",
+        ),
+        (
+            "profile_drift_without_set_point",
+            vec![
+                ("speed_rpm = 2400.0\n", String::new()),
+                (
+                    "ratio = 1.6",
+                    profile("kind = \"drift\"\npercent = 1.0\nbandwidth_hz = 1.0\nseed = 1"),
+                ),
+            ],
+            "field `operating.speed_rpm` = (missing)",
+        ),
+        (
+            "profile_background",
+            vec![
+                ("ratio = 1.6", ramp(2000.0, 3000.0, 0.0, 1.0)),
+                ("[rub]", background.clone()),
+            ],
+            "field `background` = present: allowed: none under a changing operating.profile",
+        ),
+        (
+            "profile_tolerance",
+            vec![
+                ("ratio = 1.6", ramp(2000.0, 3000.0, 0.0, 1.0)),
+                (
+                    "output_rate_hz = 25600.0",
+                    "output_rate_hz = 25600.0\nspeed_tolerance = 0.0".into(),
+                ),
+            ],
+            "field `integration.speed_tolerance` = 0",
+        ),
+    ] {
+        let dir = tmp(name);
+        let scenario = variant(&dir, |t| {
+            (edits.iter()).fold(
+                t.replace("duration = 4.0", "duration = 1.0"),
+                |t, (from, to)| t.replacen(from, to, 1),
+            )
+        });
+        let out = dir.join("out");
+        let run = simulate(&scenario, &out);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{name}: {stderr}");
+        assert!(stderr.contains("scenario.toml: field"), "{name}: {stderr}");
+        assert!(stderr.contains(expect), "{name}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{name}: {stderr}");
+        assert!(!out.exists(), "{name}: wrote output");
     }
 }

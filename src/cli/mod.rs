@@ -9,6 +9,7 @@ mod modes;
 mod record;
 mod simulate;
 mod values;
+mod waterfall;
 
 use std::path::{Path, PathBuf};
 
@@ -41,6 +42,8 @@ enum Command {
     Inspect(inspect::Args),
     /// Feature table (CSV + column JSON) of a recording or a folder of them.
     Features(features::Args),
+    /// Waterfall and order-tracked map of one accelerometer (PNG or SVG).
+    Waterfall(waterfall::Args),
     /// Many recordings of a dataset scenario: parallel, resumable, sharded.
     Generate(generate::GenerateArgs),
     /// Joins complete shard directories into one dataset directory.
@@ -59,6 +62,7 @@ impl Cli {
             Command::Record(a) => record::record(a),
             Command::Inspect(a) => inspect::run(a),
             Command::Features(a) => features::run(a),
+            Command::Waterfall(a) => waterfall::run(a),
             Command::Generate(a) => generate::generate_cmd(a),
             Command::Merge(a) => generate::merge_cmd(a),
             Command::Bench(a) => bench::run(a),

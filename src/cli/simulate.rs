@@ -10,8 +10,8 @@ use crate::atomic;
 use crate::features::peaks::{Line, strongest_lines};
 use crate::features::spectrum::Spectrum;
 use crate::features::window::Window;
-use crate::plot::{LineFigure, Series, SpectrumFigure, save};
-use crate::sim::{Channel, ContactEvent, Response, Scenario, simulate};
+use crate::plot::{LineFigure, Series, SpectrumFigure, WaterfallFigure, WaterfallInput, save};
+use crate::sim::{Channel, ContactEvent, Response, Scenario, SpoolTrack, simulate};
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -33,7 +33,13 @@ pub struct Args {
 }
 
 /// The files written into the output folder.
-const OUTPUT_FILES: [&str; 4] = ["summary.json", "spectrum.png", "waveform.png", "orbit.png"];
+const OUTPUT_FILES: [&str; 5] = [
+    "summary.json",
+    "spectrum.png",
+    "waveform.png",
+    "orbit.png",
+    "waterfall.png",
+];
 
 #[derive(Serialize)]
 struct ChannelPeaks {
@@ -56,7 +62,38 @@ struct Summary<'a> {
     contact_events: usize,
     peak_contact_force_n: f64,
     channels: Vec<ChannelPeaks>,
+    spools: Vec<SpoolSummary<'a>>,
     events: &'a [ContactEvent],
+}
+
+/// A spool's speed over the recording and its tach count.
+#[derive(Serialize)]
+struct SpoolSummary<'a> {
+    spool: &'a str,
+    speed_rpm_start: f64,
+    speed_rpm_end: f64,
+    speed_rpm_min: f64,
+    speed_rpm_max: f64,
+    revolutions: f64,
+    tach_pulses: usize,
+}
+
+impl<'a> SpoolSummary<'a> {
+    fn of(t: &'a SpoolTrack) -> SpoolSummary<'a> {
+        let (min, max) = (t.speed_rpm.iter())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        SpoolSummary {
+            spool: &t.spool,
+            speed_rpm_start: t.speed_rpm.first().copied().unwrap_or(f64::NAN),
+            speed_rpm_end: t.speed_rpm.last().copied().unwrap_or(f64::NAN),
+            speed_rpm_min: min,
+            speed_rpm_max: max,
+            revolutions: t.revolutions,
+            tach_pulses: t.pulse_times_s.len(),
+        }
+    }
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -127,6 +164,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             .map(|e| e.peak_force_n)
             .fold(0.0, f64::max),
         channels,
+        spools: response.spools.iter().map(SpoolSummary::of).collect(),
         events: &response.events,
     };
     let out = |name: &str| a.out.join(name);
@@ -148,6 +186,9 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(orbit) = orbit(&response) {
         save(&out("orbit.png"), &orbit)?;
     }
+    if scenario.profile.is_some() {
+        save(&out("waterfall.png"), &waterfall(&scenario, &response)?)?;
+    }
     emit(&format!(
         "{}: {} contact events, peak contact force {:.1} N; wrote {}\n",
         response.scenario,
@@ -155,6 +196,26 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         summary.peak_contact_force_n,
         a.out.display()
     ))
+}
+
+/// The waterfall of the first acceleration channel (else the first
+/// channel) against both spools' true tach: a run whose speed changes.
+fn waterfall(s: &Scenario, r: &Response) -> anyhow::Result<WaterfallFigure> {
+    let c = (r.channels.iter().find(|c| c.unit == "m/s^2"))
+        .or(r.channels.first())
+        .ok_or_else(|| anyhow::anyhow!("scenario {}: no output channel to draw", r.scenario))?;
+    WaterfallInput {
+        signal: &c.samples,
+        sample_rate_hz: r.sample_rate_hz,
+        channel: &c.name,
+        unit: &c.unit,
+        inner_tach_s: &r.spools[0].pulse_times_s,
+        outer_tach_s: Some(&r.spools[1].pulse_times_s),
+        blades: s.rub.as_ref().map(|rub| rub.blades),
+        max_frequency_hz: None,
+        slice_s: None,
+    }
+    .figure()
 }
 
 /// The acceleration channels over the first `seconds` of the recording.

@@ -164,7 +164,11 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
     let mut file = ScenarioFile {
         name: format!("{}_{index:06}", f.name),
         model: None,
-        operating: OperatingSpec { speed_rpm, ratio },
+        operating: OperatingSpec {
+            speed_rpm: Some(speed_rpm),
+            ratio,
+            profile: None,
+        },
         unbalance,
         tones,
         background,
@@ -182,6 +186,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             output_rate_hz: g.output_rate_hz,
             basis_cutoff_hz: None,
             max_rms_growth: g.max_rms_growth,
+            speed_tolerance: None,
         },
         outputs: probes(d),
     };

@@ -14,20 +14,20 @@ use crate::record::{
     DEFAULT_START_TIME_NS, Recording, RubEvent, RubState, Signal, SpeedSeries, TachTrain,
     WriteOptions,
 };
+use crate::sensor::tach::tach_pulses_from_angle;
 use crate::sensor::{Acquired, acquire_seeded, tach_pulses};
+use crate::sim::excitation::SpoolRef;
 use crate::sim::linear::radial_reach;
 use crate::sim::output::output_decimator;
 use crate::sim::scenario::{Direction, Quantity};
 use crate::sim::{ContactEvent, RawOutput, SimError, default_basis, run_reduced};
+use crate::units::rpm_from_rad_per_s;
 
 /// Simulated time kept before the recording for the filters to settle
 /// (s): 50 ms, far beyond the anti-alias filters' half-lengths (~1 ms).
 const PAD_S: f64 = 0.05;
 /// Sample rate of the rotor-speed series (Hz).
 const SPEED_RATE_HZ: f64 = 10.0;
-
-/// Fault draws tried per recording before the run fails.
-const MAX_FAULT_DRAWS: u64 = 8;
 
 /// How a dataset recording is stored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -61,7 +61,8 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
     let fs = d.file.integration.output_rate_hz;
     let pad_samples = (PAD_S * fs).round() as usize;
     let mut last = String::new();
-    for attempt in 0..MAX_FAULT_DRAWS {
+    let draws = d.file.max_fault_draws;
+    for attempt in 0..draws {
         let mut dr = draw_attempt(d, index, attempt)?;
         let reduced = default_basis(&dr.scenario)?;
         set_dent_depths(&mut dr, &reduced);
@@ -89,8 +90,9 @@ pub fn record(d: &DatasetScenario, index: u64) -> anyhow::Result<Recording> {
         }
     }
     anyhow::bail!(
-        "recording {index}: {MAX_FAULT_DRAWS} fault draws in a row gave no steady, valid rub \
-         response (the last: {last}); narrow the rub stiffness, friction or dent depth ranges"
+        "recording {index}: {draws} fault draws in a row (max_fault_draws) gave no steady, \
+         valid fault response (the last: {last}); narrow the rub stiffness, friction or dent \
+         depth ranges, or the confuser's"
     )
 }
 
@@ -286,25 +288,42 @@ fn assemble(
     }
     let duration = s.integration.duration;
     let spools = [
-        ("lp", s.spin * 60.0 / TAU),
-        ("hp", s.ratio * s.spin * 60.0 / TAU),
+        ("lp", SpoolRef::Inner, s.spin * 60.0 / TAU),
+        ("hp", SpoolRef::Outer, s.ratio * s.spin * 60.0 / TAU),
     ];
+    let spool_speeds = s.speeds();
+    // A constant speed keeps its closed form (the bytes of every existing
+    // dataset); a profile's pulses come from its integrated angle.
     let tach = spools
         .iter()
         .zip(dr.tach_seeds)
-        .map(|((name, rpm), seed)| {
+        .map(|((name, spool, rpm), seed)| {
+            let profile = spool_speeds.of(*spool);
+            let pulse_times_s = if spool_speeds.is_constant() {
+                tach_pulses(*rpm, duration, &d.file.tach, seed)?
+            } else {
+                tach_pulses_from_angle(|t| profile.angle(t), duration, &d.file.tach, seed)?
+            };
             Ok(TachTrain {
                 spool: name.to_string(),
-                pulse_times_s: tach_pulses(*rpm, duration, &d.file.tach, seed)?,
+                pulse_times_s,
             })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
+    let speed_samples = (duration * SPEED_RATE_HZ).round() as usize;
     let speeds = spools
         .iter()
-        .map(|(name, rpm)| SpeedSeries {
+        .map(|(name, spool, rpm)| SpeedSeries {
             spool: name.to_string(),
             sample_rate_hz: SPEED_RATE_HZ,
-            rpm: vec![*rpm; (duration * SPEED_RATE_HZ).round() as usize],
+            rpm: if spool_speeds.is_constant() {
+                vec![*rpm; speed_samples]
+            } else {
+                let profile = spool_speeds.of(*spool);
+                (0..speed_samples)
+                    .map(|k| rpm_from_rad_per_s(profile.speed(k as f64 / SPEED_RATE_HZ)))
+                    .collect()
+            },
         })
         .collect();
     let state = contact_state(&raw.events, fs, n);

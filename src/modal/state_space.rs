@@ -7,8 +7,9 @@
 //! Σ_k (c·S⁻¹V_top)_k ((V⁻¹)_{·,vel} f)_k / (iω − λ_k), instead of an
 //! r × r complex solve.
 
+use faer::diag::Diag;
 use faer::linalg::solvers::DenseSolveCore;
-use faer::{Mat, c64};
+use faer::{Mat, Par, c64};
 
 use super::ReducedSystem;
 
@@ -22,6 +23,13 @@ pub struct StateSpaceError {
     pub why: String,
 }
 
+impl StateSpaceError {
+    /// The error of a decomposition at Ω1 = `speed_rad_s`, given why.
+    fn at(speed_rad_s: f64) -> impl Fn(String) -> StateSpaceError {
+        move |why| StateSpaceError { speed_rad_s, why }
+    }
+}
+
 /// The complex modes of a reduced system at one speed.
 #[derive(Debug, Clone)]
 pub struct ComplexModes {
@@ -31,6 +39,10 @@ pub struct ComplexModes {
     displacement: Mat<c64>,
     /// (V⁻¹)_{·,vel} (2r × r): participation of a modal force.
     participation: Mat<c64>,
+    /// V (2r × 2r): the complex modes in the scaled state z = [S q, q̇].
+    vectors: Mat<c64>,
+    /// V⁻¹ (2r × 2r).
+    inverse: Mat<c64>,
 }
 
 impl ComplexModes {
@@ -52,26 +64,100 @@ impl ComplexModes {
         omega_inner: f64,
         ratio: f64,
     ) -> Result<ComplexModes, StateSpaceError> {
-        let fail = |why: String| StateSpaceError {
-            speed_rad_s: omega_inner,
-            why,
-        };
-        let r = reduced.size();
+        let fail = StateSpaceError::at(omega_inner);
         let evd = reduced
             .state_matrix(omega_inner, ratio)
             .eigen()
             .map_err(|e| fail(format!("{e:?}")))?;
-        let vectors = evd.U().to_owned();
-        let eigenvalues: Vec<c64> = (0..2 * r).map(|k| evd.S().column_vector()[k]).collect();
+        let eigenvalues: Vec<c64> = evd.S().column_vector().iter().copied().collect();
+        Self::from_vectors(reduced, eigenvalues, evd.U().to_owned()).map_err(fail)
+    }
+
+    /// The same decomposition on one thread: for the many decompositions
+    /// of a speed sweep, where at this size (≈ 170 states) faer's threaded
+    /// solver spends more time synchronising than solving (measured 8–9 ms
+    /// against 23–25 ms per decomposition of the 168-state default basis on
+    /// 2 shared cores).
+    ///
+    /// ```
+    /// use rubsim::fe::SystemMatrices;
+    /// use rubsim::modal::{Basis, ComplexModes, ReducedSystem};
+    /// let model = rubsim::model::Model::from_toml(
+    ///     rubsim::cli::DEFAULT_MODEL, std::path::Path::new("drbc.toml")).unwrap();
+    /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(500.0)).unwrap();
+    /// let one = ComplexModes::new_sequential(&reduced, 251.3, 1.6).unwrap();
+    /// let lowest = |m: &ComplexModes| m.eigenvalues().iter().map(|l| l.norm()).fold(f64::MAX, f64::min);
+    /// let threaded = ComplexModes::new(&reduced, 251.3, 1.6).unwrap();
+    /// assert!((lowest(&one) - lowest(&threaded)).abs() < 1e-9 * lowest(&threaded));
+    /// ```
+    pub fn new_sequential(
+        reduced: &ReducedSystem,
+        omega_inner: f64,
+        ratio: f64,
+    ) -> Result<ComplexModes, StateSpaceError> {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::evd::{ComputeEigenvectors, evd_real, evd_scratch};
+        let fail = StateSpaceError::at(omega_inner);
+        let a = reduced.state_matrix(omega_inner, ratio);
+        let n = a.nrows();
+        let (mut u, mut re, mut im) = (Mat::<f64>::zeros(n, n), Diag::zeros(n), Diag::zeros(n));
+        let scratch = evd_scratch::<f64>(
+            n,
+            ComputeEigenvectors::No,
+            ComputeEigenvectors::Yes,
+            Par::Seq,
+            Default::default(),
+        );
+        evd_real(
+            a.as_ref(),
+            re.as_mut(),
+            im.as_mut(),
+            None,
+            Some(u.as_mut()),
+            Par::Seq,
+            MemStack::new(&mut MemBuffer::new(scratch)),
+            Default::default(),
+        )
+        .map_err(|e| fail(format!("{e:?}")))?;
+        // A complex pair is stored as (Re v, Im v) in two real columns.
+        let (mut eigenvalues, mut vectors) = (Vec::with_capacity(n), Mat::<c64>::zeros(n, n));
+        let mut j = 0;
+        while j < n {
+            let (sr, si) = (re[j], im[j]);
+            if si == 0.0 || j + 1 == n {
+                eigenvalues.push(c64::new(sr, 0.0));
+                (0..n).for_each(|i| vectors[(i, j)] = c64::new(u[(i, j)], 0.0));
+                j += 1;
+            } else {
+                eigenvalues.extend([c64::new(sr, si), c64::new(sr, -si)]);
+                for i in 0..n {
+                    vectors[(i, j)] = c64::new(u[(i, j)], u[(i, j + 1)]);
+                    vectors[(i, j + 1)] = c64::new(u[(i, j)], -u[(i, j + 1)]);
+                }
+                j += 2;
+            }
+        }
+        Self::from_vectors(reduced, eigenvalues, vectors).map_err(fail)
+    }
+
+    /// The modes from their eigenvalues and state-space eigenvectors.
+    fn from_vectors(
+        reduced: &ReducedSystem,
+        eigenvalues: Vec<c64>,
+        vectors: Mat<c64>,
+    ) -> Result<ComplexModes, String> {
+        let r = reduced.size();
         let inverse = vectors.partial_piv_lu().inverse();
         if !(0..2 * r).all(|i| (0..2 * r).all(|j| inverse[(i, j)].norm().is_finite())) {
-            return Err(fail("singular eigenvector matrix".into()));
+            return Err("singular eigenvector matrix".into());
         }
         let scale = reduced.state_scale();
         Ok(ComplexModes {
             displacement: Mat::from_fn(r, 2 * r, |i, k| vectors[(i, k)] / scale[i]),
             participation: Mat::from_fn(2 * r, r, |k, j| inverse[(k, r + j)]),
             eigenvalues,
+            vectors,
+            inverse,
         })
     }
 
@@ -101,6 +187,45 @@ impl ComplexModes {
                     .sum()
             })
             .collect()
+    }
+
+    /// The observation c V_vel of a modal output row c (r): the output's
+    /// share of each complex mode's velocity.
+    pub fn velocity_observation_of(&self, modal_row: &[f64]) -> Vec<c64> {
+        let r = modal_row.len();
+        (0..self.eigenvalues.len())
+            .map(|k| {
+                (modal_row.iter().enumerate())
+                    .map(|(i, c)| self.vectors[(r + i, k)] * *c)
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// V (2r × 2r): the modes in the scaled state z = [S q, q̇] (S from
+    /// [`ReducedSystem::state_scale`]), so z = V η for modal amplitudes η.
+    /// With [`Self::state_inverse`] it carries a state from the modes at one
+    /// speed to those at another: η' = V'⁻¹ V η.
+    ///
+    /// ```
+    /// use rubsim::fe::SystemMatrices;
+    /// use rubsim::modal::{Basis, ComplexModes, ReducedSystem};
+    /// let model = rubsim::model::Model::from_toml(
+    ///     rubsim::cli::DEFAULT_MODEL, std::path::Path::new("drbc.toml")).unwrap();
+    /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(500.0)).unwrap();
+    /// let modes = ComplexModes::new(&reduced, 251.3, 1.6).unwrap();
+    /// let (v, w) = (modes.state_vectors(), modes.state_inverse());
+    /// let n = v.nrows();
+    /// let vw00: faer::c64 = (0..n).map(|k| v[(0, k)] * w[(k, 0)]).sum();
+    /// assert!((vw00.re - 1.0).abs() < 1e-9 && vw00.im.abs() < 1e-9);
+    /// ```
+    pub fn state_vectors(&self) -> &Mat<c64> {
+        &self.vectors
+    }
+
+    /// V⁻¹ (2r × 2r): η = V⁻¹ z.
+    pub fn state_inverse(&self) -> &Mat<c64> {
+        &self.inverse
     }
 
     /// Displacement response c·q̂ at ω (rad/s) of an output with observation

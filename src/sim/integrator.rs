@@ -1,6 +1,6 @@
 //! Newmark average-acceleration integration of the response to the rub
 //! forces, in a basis of undamped modes, with the rub force implicit
-//! (MODEL.md §6).
+//! (Wang et al. 2019 integrate with Newmark too, Section 3).
 //!
 //! The structure is linear and only the contact force depends on its
 //! motion, so a run is the linear response to every other force (unbalance,
@@ -8,8 +8,9 @@
 //! the contact forces, integrated here from rest. In modal coordinates q
 //! (u = Φ_r q, Φ_rᵀ M Φ_r = I) each step solves
 //! S q_{n+1} = R^T F + (history terms), S = a0 I + a1 D + Λ, with D the
-//! projected damping and gyroscopic matrix at the constant speed, so S⁻¹ is
-//! formed once. The rub force depends only on the rotor–casing relative
+//! projected damping and gyroscopic matrix at the speed, so S⁻¹ is formed
+//! once at a constant speed and once per speed segment
+//! (`propagate::segments`) under a speed profile. The rub force depends only on the rotor–casing relative
 //! displacement, the linear part's d_ext plus the contact part's d = R q,
 //! so d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext), H = R S⁻¹ Rᵀ (2 × 2),
 //! is solved by Newton on 2 unknowns each step, with ḋ tied to d by the
@@ -26,7 +27,9 @@ use super::events::ContactEvent;
 use super::events::ContactTracker;
 use super::linear::{Grid, Output};
 use super::looseness::LooseMount;
+use super::propagate::{Segment, segments};
 use super::scenario::{Quantity, Rub, Scenario};
+use super::speed::SpoolSpeeds;
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
 use crate::rub::BladeForce;
@@ -84,7 +87,7 @@ impl StepPlan {
             .rub
             .as_ref()
             .and_then(|r| r.clearance.narrowest_half_width())
-            .map(|beta| 2.0 * beta / s.spin / g.steps_per_dent as f64);
+            .map(|beta| 2.0 * beta / top_speed(s, pad) / g.steps_per_dent as f64);
         let max_step = g
             .time_step
             .or(dent_step)
@@ -102,6 +105,18 @@ impl StepPlan {
             steps,
         }
     }
+}
+
+/// The highest inner speed Ω1 (rad/s) over a run with `pad` (s) before
+/// and after: it sets the step that resolves the blades' passage through a
+/// dent (the scenario's speed when it is constant).
+fn top_speed(s: &Scenario, pad: f64) -> f64 {
+    let g = &s.integration;
+    let margin = pad + 1.0 / g.output_rate_hz;
+    s.speeds()
+        .inner
+        .range(-g.settle - margin, g.duration + margin)
+        .1
 }
 
 /// What a run produced, at the internal rate.
@@ -179,8 +194,64 @@ struct Element<'a> {
     law: Law<'a>,
     /// R: the rows of Φ_r giving d.
     rel: [Vec<f64>; 2],
-    /// S⁻¹ Rᵀ: the modal response to a unit force in x and y.
-    response: [Vec<f64>; 2],
+}
+
+/// The Newmark effective matrix at one speed and what follows from it.
+struct Effective {
+    /// S⁻¹, S = a0 I + a1 D(Ω) + Λ, r × r row-major.
+    s_inv: Vec<f64>,
+    /// S⁻¹ Rᵀ of each element: the modal response to a unit force in x
+    /// and y.
+    response: Vec<[Vec<f64>; 2]>,
+    /// H = R S⁻¹ Rᵀ of all elements stacked (m/N), (2m)² row-major.
+    compliance: Vec<f64>,
+}
+
+impl Effective {
+    /// Forms S at inner speed Ω1 (rad/s) and ratio κ and inverts it.
+    fn at(
+        reduced: &ReducedSystem,
+        newmark: Newmark,
+        elements: &[Element],
+        speed: f64,
+        ratio: f64,
+    ) -> Effective {
+        let r = reduced.size();
+        let d = reduced.damping_at(speed, ratio);
+        let omega_sq = reduced.omega_squared();
+        let s = DMatrix::from_fn(r, r, |i, j| {
+            newmark.a1 * d[(i, j)]
+                + if i == j {
+                    newmark.a0 + omega_sq[i]
+                } else {
+                    0.0
+                }
+        });
+        let s_inv = s
+            .try_inverse()
+            .expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
+        let response: Vec<[Vec<f64>; 2]> = (elements.iter())
+            .map(|e| {
+                [0, 1].map(|dir| {
+                    (0..r)
+                        .map(|i| (0..r).map(|j| s_inv[(i, j)] * e.rel[dir][j]).sum())
+                        .collect::<Vec<f64>>()
+                })
+            })
+            .collect();
+        let n = 2 * elements.len();
+        let compliance = (0..n * n)
+            .map(|k| {
+                let (a, b) = (k / n, k % n);
+                dot(&elements[a / 2].rel[a % 2], &response[b / 2][b % 2])
+            })
+            .collect();
+        Effective {
+            s_inv: (0..r * r).map(|k| s_inv[(k / r, k % r)]).collect(),
+            response,
+            compliance,
+        }
+    }
 }
 
 /// A prepared integration of one scenario.
@@ -189,11 +260,12 @@ pub struct Integrator<'a> {
     plan: StepPlan,
     newmark: Newmark,
     omega_sq: Vec<f64>,
-    s_inv: Vec<f64>,
     probe_rows: Vec<Vec<f64>>,
     elements: Vec<Element<'a>>,
-    /// H = R S⁻¹ Rᵀ of all elements stacked (m/N), (2m)² row-major.
-    compliance: Vec<f64>,
+    /// The spools' speeds against time.
+    speeds: SpoolSpeeds,
+    /// Where the speed is re-sampled (one segment at a constant speed).
+    segments: Vec<Segment>,
     reduced: &'a ReducedSystem,
 }
 
@@ -228,7 +300,7 @@ fn contact_growth(contact: &[Vec<f64>], from: usize, min_len: usize) -> Option<f
 }
 
 impl<'a> Integrator<'a> {
-    /// Precomputes S⁻¹ and the projections for the scenario's speed.
+    /// Precomputes the projections and the speed segments of the run.
     pub fn new(
         scenario: &'a Scenario,
         reduced: &'a ReducedSystem,
@@ -237,21 +309,6 @@ impl<'a> Integrator<'a> {
         let r = reduced.size();
         let phi = reduced.basis();
         let row = |dof: usize| -> Vec<f64> { (0..r).map(|j| phi[(dof, j)]).collect() };
-        let d = reduced.damping_at(scenario.spin, scenario.ratio);
-        let newmark = Newmark::new(plan.time_step);
-        let omega_sq = reduced.omega_squared().to_vec();
-        let s = DMatrix::from_fn(r, r, |i, j| {
-            newmark.a1 * d[(i, j)]
-                + if i == j {
-                    newmark.a0 + omega_sq[i]
-                } else {
-                    0.0
-                }
-        });
-        let s_inv = s
-            .try_inverse()
-            .expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
-        let s_inv_rows: Vec<f64> = (0..r * r).map(|k| s_inv[(k / r, k % r)]).collect();
         let difference = |a: Vec<f64>, b: Vec<f64>| -> Vec<f64> {
             a.iter().zip(&b).map(|(x, y)| x - y).collect()
         };
@@ -262,46 +319,51 @@ impl<'a> Integrator<'a> {
                     row(DOF_PER_NODE * rub.casing_node + dir),
                 )
             });
-            (Law::Rub(rub), rel)
+            Element {
+                law: Law::Rub(rub),
+                rel,
+            }
         });
-        let mounts = (scenario.loose_mounts.iter()).map(|m| {
-            (
-                Law::Mount(m),
-                [0, 1].map(|dir| row(DOF_PER_NODE * m.node + dir)),
-            )
+        let mounts = (scenario.loose_mounts.iter()).map(|m| Element {
+            law: Law::Mount(m),
+            rel: [0, 1].map(|dir| row(DOF_PER_NODE * m.node + dir)),
         });
-        let elements: Vec<Element> = rub
-            .chain(mounts)
-            .map(|(law, rel)| {
-                let response = [0, 1].map(|dir| {
-                    (0..r)
-                        .map(|i| (0..r).map(|j| s_inv[(i, j)] * rel[dir][j]).sum())
-                        .collect::<Vec<f64>>()
-                });
-                Element { law, rel, response }
-            })
-            .collect();
-        let n = 2 * elements.len();
-        let compliance = (0..n * n)
-            .map(|k| {
-                let (a, b) = (k / n, k % n);
-                dot(
-                    &elements[a / 2].rel[a % 2],
-                    &elements[b / 2].response[b % 2],
-                )
-            })
-            .collect();
-        Integrator {
+        let mut integrator = Integrator {
             scenario,
             plan,
-            newmark,
-            s_inv: s_inv_rows,
+            newmark: Newmark::new(plan.time_step),
             probe_rows: scenario.outputs.iter().map(|p| row(p.dof())).collect(),
-            omega_sq,
-            elements,
-            compliance,
+            omega_sq: reduced.omega_squared().to_vec(),
+            elements: rub.chain(mounts).collect(),
+            speeds: scenario.speeds(),
+            segments: vec![Segment {
+                first_step: 0,
+                speed: scenario.spin,
+            }],
             reduced,
+        };
+        if !integrator.speeds.is_constant() {
+            let tolerance = scenario.integration.speed_tolerance() * top_speed(scenario, 0.0);
+            integrator.segments = segments(&integrator.speeds.inner, integrator.grid(), tolerance);
         }
+        integrator
+    }
+
+    /// The Newmark effective matrix of segment `k`.
+    fn effective(&self, k: usize) -> Effective {
+        Effective::at(
+            self.reduced,
+            self.newmark,
+            &self.elements,
+            self.segments[k].speed,
+            self.scenario.ratio,
+        )
+    }
+
+    /// The speed segments of the run: one at a constant speed, else where
+    /// the modes and the Newmark matrix are re-derived.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
     }
 
     /// The internal grid: sample k is the state after step k.
@@ -340,8 +402,17 @@ impl<'a> Integrator<'a> {
                 }));
             }
         }
-        let mut linear =
-            super::linear::response(self.scenario, self.reduced, self.grid(), &outputs)?;
+        let mut linear = if self.speeds.is_constant() {
+            super::linear::response(self.scenario, self.reduced, self.grid(), &outputs)?
+        } else {
+            super::propagate::response(
+                self.scenario,
+                self.reduced,
+                self.grid(),
+                &outputs,
+                &self.segments,
+            )?
+        };
         let mut rest = linear.split_off(self.probe_rows.len()).into_iter();
         let parts: Vec<LinearPart> = (self.elements.iter())
             .map(|_| {
@@ -385,7 +456,13 @@ impl<'a> Integrator<'a> {
         let mut accel_n = vec![[0.0; 2]; m];
         let (mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         let (half_dt, two_over_dt) = (0.5 * dt, 2.0 / dt);
+        let mut effective = self.effective(0);
+        let mut next_segment = 1;
         for step in 0..self.plan.steps {
+            if (self.segments.get(next_segment)).is_some_and(|sg| sg.first_step == step) {
+                effective = self.effective(next_segment);
+                next_segment += 1;
+            }
             let t = self.plan.start + (step + 1) as f64 * dt;
             // S q' = a + a0 q + a2 v + D w with w = a1 q + v (no external
             // force: the nonlinear response only). Since
@@ -396,7 +473,7 @@ impl<'a> Integrator<'a> {
                 hist[i] = q[i] + half_dt * v[i];
                 rhs[i] = a[i] + two_over_dt * v[i] - self.omega_sq[i] * hist[i];
             }
-            matvec(&self.s_inv, &rhs, &mut q_new);
+            matvec(&effective.s_inv, &rhs, &mut q_new);
             for i in 0..r {
                 q_new[i] += hist[i];
             }
@@ -415,10 +492,11 @@ impl<'a> Integrator<'a> {
                 previous: &previous,
                 external: &external,
             };
-            let (d, forces, iters) = self.solve(&step_state, &mut tracker)?;
+            let (d, forces, iters) =
+                self.solve(&step_state, &effective.compliance, &mut tracker)?;
             out.max_newton_iterations = out.max_newton_iterations.max(iters);
-            for (e, f) in self.elements.iter().zip(&forces) {
-                for ((qi, rx), ry) in q_new.iter_mut().zip(&e.response[0]).zip(&e.response[1]) {
+            for (response, f) in effective.response.iter().zip(&forces) {
+                for ((qi, rx), ry) in q_new.iter_mut().zip(&response[0]).zip(&response[1]) {
                     *qi += rx * f[0] + ry * f[1];
                 }
             }
@@ -514,7 +592,13 @@ impl<'a> Integrator<'a> {
     /// (friction feeds energy into a mode): it must be steady where it is
     /// meant to be — after the clearance has stopped changing and the first
     /// contact has happened.
+    /// Under a changing speed the response is not meant to be steady (it
+    /// follows the speed through resonances), so there only the blow-up
+    /// checks hold.
     fn check_growth(&self, response: &[Vec<f64>], events: &[ContactEvent]) -> Result<(), SimError> {
+        if !self.speeds.is_constant() {
+            return Ok(());
+        }
         let dt = self.plan.time_step;
         let kept = response.first().map_or(0, Vec::len);
         let first_contact = match self.scenario.rub {
@@ -558,10 +642,11 @@ impl<'a> Integrator<'a> {
         d: [f64; 2],
         dv: [f64; 2],
     ) -> BladeForce {
-        let (a1, spin) = (self.newmark.a1, self.scenario.spin);
+        let profile = &self.speeds.inner;
+        let (a1, spin, turned) = (self.newmark.a1, profile.speed(t), profile.angle(t));
         let mut total = BladeForce::default();
         for blade in 0..rub.blades {
-            let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + spin * t;
+            let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + turned;
             let bf = rub.law.blade_force(
                 &rub.tip_gap(blade, t),
                 angle,
@@ -606,11 +691,16 @@ impl<'a> Integrator<'a> {
     /// d_ext, ḋ(d) + ḋ_ext), d_pred the response predicted without the new
     /// forces and d_ext the linear part; returns d (the elements' own
     /// response), F and the iterations.
-    fn solve(&self, s: &Step, tracker: &mut Option<ContactTracker>) -> Result<Solved, SimError> {
+    fn solve(
+        &self,
+        s: &Step,
+        compliance: &[f64],
+        tracker: &mut Option<ContactTracker>,
+    ) -> Result<Solved, SimError> {
         let nm = self.newmark;
         let m = self.elements.len();
         let n = 2 * m;
-        let h = |a: usize, b: usize| self.compliance[a * n + b];
+        let h = |a: usize, b: usize| compliance[a * n + b];
         let mut d = s.predicted.to_vec();
         let total = |k: usize, d: [f64; 2]| {
             let (p, e) = (s.previous[k], s.external[k]);

@@ -9,13 +9,15 @@ pub mod integrator;
 pub mod linear;
 pub mod looseness;
 pub mod output;
+pub mod propagate;
 pub mod psd;
 pub mod scenario;
+pub mod speed;
 pub mod transient;
 
 pub use events::ContactEvent;
 pub use integrator::{Integrator, RawOutput, StepPlan};
-pub use output::{Channel, Response, simulate, simulate_in};
+pub use output::{Channel, Response, SpoolTrack, simulate, simulate_in};
 pub use scenario::Scenario;
 
 /// Why a run produced no data.
@@ -45,6 +47,9 @@ pub enum SimError {
         /// The allowed ratio (1).
         limit: f64,
     },
+    /// The tach pulses of a spool could not be derived from its angle.
+    #[error("tach pulses: {0}")]
+    Tach(String),
     /// The resampling filter could not be built for the output rate.
     #[error("resampling to the output rate: {0}")]
     Resampling(String),

@@ -5,7 +5,13 @@
 //! filtered signal at t = k / f_out exactly (the linear-phase filter is
 //! applied centred), over the recording 0 ≤ t < duration.
 
+use std::f64::consts::TAU;
+
 use serde::Serialize;
+
+use super::excitation::SpoolRef;
+use crate::sensor::tach::{TachSpec, tach_pulses_from_angle};
+use crate::units::rpm_from_rad_per_s;
 
 use super::{ContactEvent, RawOutput, Scenario, SimError, StepPlan, basis_cutoff_hz};
 use crate::modal::ReducedSystem;
@@ -48,6 +54,70 @@ pub struct Response {
     pub events: Vec<ContactEvent>,
     /// Largest Newton iteration count of any step.
     pub max_newton_iterations: usize,
+    /// The true motion of the inner and the outer spool over the recording:
+    /// speed series and tach pulses, for order tracking and waterfalls.
+    pub spools: [SpoolTrack; 2],
+}
+
+/// One spool's true motion over the recording.
+#[derive(Debug, Clone, Serialize)]
+pub struct SpoolTrack {
+    /// `inner` or `outer`.
+    pub spool: String,
+    /// True speed at each output sample (rpm); sample k at k /
+    /// `sample_rate_hz` (s).
+    pub speed_rpm: Vec<f64>,
+    /// Once-per-revolution pulse times (s): the exact times at which the
+    /// shaft angle θ(t) − θ(0) reaches 2πn, n ≥ 1, over the recording (a
+    /// key at the probe at t = 0, no jitter).
+    pub pulse_times_s: Vec<f64>,
+    /// (θ(T) − θ(0)) / 2π: revolutions over the recording (1).
+    pub revolutions: f64,
+}
+
+impl SpoolTrack {
+    /// The track of `spool` in `s` at `rate` (Hz) over its recording.
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use rubsim::sim::{Scenario, output::SpoolTrack, excitation::SpoolRef};
+    /// let text = "name = \"x\"\n[operating]\nratio = 1.5\n[operating.profile]\n\
+    ///     kind = \"ramp\"\nfrom_rpm = 600.0\nto_rpm = 1200.0\nstart_s = 0.0\nend_s = 2.0\n\
+    ///     [integration]\nduration = 2.0\noutput_rate_hz = 1000.0";
+    /// let file = toml::from_str(text).unwrap();
+    /// let model = rubsim::model::Model::from_toml(rubsim::cli::DEFAULT_MODEL, Path::new("m.toml")).unwrap();
+    /// let s = Scenario::check(file, model, Path::new("x.toml")).unwrap();
+    /// let inner = SpoolTrack::of(&s, SpoolRef::Inner, 1000.0).unwrap();
+    /// // 600 → 1200 rpm over 2 s: 30 revolutions, 30 pulses (the last at T).
+    /// assert!((inner.revolutions - 30.0).abs() < 1e-9);
+    /// assert!((29..=30).contains(&inner.pulse_times_s.len()));
+    /// // Half-way up the ramp, at t = 1 s: 900 rpm.
+    /// assert!((inner.speed_rpm[1000] - 900.0).abs() < 1e-9);
+    /// ```
+    pub fn of(s: &Scenario, spool: SpoolRef, rate: f64) -> Result<SpoolTrack, SimError> {
+        let speeds = s.speeds();
+        let profile = speeds.of(spool);
+        let duration = s.integration.duration;
+        let samples = (duration * rate).round() as usize;
+        let key = TachSpec {
+            key_angle_rad: 0.0,
+            jitter_s: 0.0,
+        };
+        let pulse_times_s = tach_pulses_from_angle(|t| profile.angle(t), duration, &key, 0)
+            .map_err(|e| SimError::Tach(format!("scenario {}: {e}", s.name)))?;
+        Ok(SpoolTrack {
+            spool: match spool {
+                SpoolRef::Inner => "inner",
+                SpoolRef::Outer => "outer",
+            }
+            .into(),
+            speed_rpm: (0..samples)
+                .map(|k| rpm_from_rad_per_s(profile.speed(k as f64 / rate)))
+                .collect(),
+            pulse_times_s,
+            revolutions: (profile.angle(duration) - profile.angle(0.0)) / TAU,
+        })
+    }
 }
 
 /// Simulates a scenario and resamples it to the output rate.
@@ -85,6 +155,10 @@ pub fn simulate_in(s: &Scenario, reduced: &ReducedSystem) -> Result<Response, Si
         rub_force: [force(0), force(1)],
         events: raw.events,
         max_newton_iterations: raw.max_newton_iterations,
+        spools: [
+            SpoolTrack::of(s, SpoolRef::Inner, rate)?,
+            SpoolTrack::of(s, SpoolRef::Outer, rate)?,
+        ],
     })
 }
 

@@ -11,6 +11,7 @@ use super::excitation::{
     check_tones,
 };
 use super::looseness::{LooseMount, LooseMountSpec, check_loose_mounts};
+use super::speed::{ProfileSpec, SpeedProfile, SpoolSpeeds, check_profile};
 use super::transient::{
     BearingDefectSpec, ImpactSpec, Transient, UnbalanceStepSpec, check_transients,
 };
@@ -66,14 +67,20 @@ pub struct ScenarioFile {
     pub outputs: Vec<ProbeSpec>,
 }
 
-/// Constant operating point.
-#[derive(Debug, Clone, Copy, Deserialize, Serialize)]
+/// Operating point: a constant inner speed, or a speed profile.
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OperatingSpec {
-    /// Inner-spool speed Ω1 (rpm).
-    pub speed_rpm: f64,
-    /// Speed ratio κ = Ω2/Ω1.
+    /// Inner-spool speed Ω1 (rpm): the constant speed, or the set point of
+    /// a `drift` profile; not used (and may be left out) with a `ramp` or
+    /// `table` profile.
+    #[serde(default)]
+    pub speed_rpm: Option<f64>,
+    /// Speed ratio κ = Ω2/Ω1 (1), constant.
     pub ratio: f64,
+    /// Inner-spool speed against time; absent: constant `speed_rpm`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<ProfileSpec>,
 }
 
 /// An unbalance on a disk: F = m_d e Ω² (cos(Ωt + φ), sin(Ωt + φ)).
@@ -175,6 +182,23 @@ pub struct IntegrationSpec {
     /// the run is refused, not written.
     #[serde(default = "default_max_rms_growth")]
     pub max_rms_growth: f64,
+    /// Under a changing speed: how far Ω1 may move from the speed the
+    /// modes and the Newmark matrix were derived at before they are
+    /// derived again, as a fraction of the run's top speed (1; absent:
+    /// [`DEFAULT_SPEED_TOLERANCE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_tolerance: Option<f64>,
+}
+
+/// Default of `integration.speed_tolerance` (1): docs/simulation.md has
+/// the measured error against it.
+pub const DEFAULT_SPEED_TOLERANCE: f64 = 5e-4;
+
+impl IntegrationSpec {
+    /// `speed_tolerance` or its default (1).
+    pub fn speed_tolerance(&self) -> f64 {
+        self.speed_tolerance.unwrap_or(DEFAULT_SPEED_TOLERANCE)
+    }
 }
 
 /// The `[integration]` fields a simulation scenario and a dataset scenario
@@ -250,6 +274,7 @@ impl Default for IntegrationSpec {
             output_rate_hz: default_output_rate(),
             basis_cutoff_hz: None,
             max_rms_growth: default_max_rms_growth(),
+            speed_tolerance: None,
         }
     }
 }
@@ -406,10 +431,13 @@ pub struct Scenario {
     pub name: String,
     /// The model.
     pub model: Model,
-    /// Inner-spool speed Ω1 (rad/s).
+    /// Inner-spool speed Ω1 (rad/s); under a speed profile, Ω1 at the
+    /// start of the recording (t = 0).
     pub spin: f64,
-    /// Speed ratio κ.
+    /// Speed ratio κ (1).
     pub ratio: f64,
+    /// The inner spool's speed against time; `None`: constant `spin`.
+    pub profile: Option<SpeedProfile>,
     /// Unbalances.
     pub unbalance: Vec<Unbalance>,
     /// Engine tones.
@@ -450,9 +478,9 @@ impl Scenario {
         let c = Checker::new(path);
         let loose_mounts = check_loose_mounts(&c, &file.loose_mounts, &mut model)?;
         model.require_grounded()?;
-        let op = file.operating;
-        c.positive("operating.speed_rpm", op.speed_rpm, "rpm")?;
+        let op = file.operating.clone();
         c.positive("operating.ratio", op.ratio, "κ = Ω2/Ω1")?;
+        let inner = check_speeds(&c, &op)?;
         let mut unbalance = Vec::new();
         for (i, u) in file.unbalance.iter().enumerate() {
             let at = format!("unbalance[{i}]");
@@ -520,8 +548,9 @@ impl Scenario {
         }
         let scenario = Scenario {
             name: file.name.clone(),
-            spin: crate::units::rad_per_s_from_rpm(op.speed_rpm),
+            spin: inner.speed(0.0),
             ratio: op.ratio,
+            profile: (!inner.is_constant()).then_some(inner),
             unbalance,
             tones,
             background,
@@ -535,8 +564,90 @@ impl Scenario {
             file,
         };
         check_work(&c, &scenario)?;
+        if scenario.profile.is_some() {
+            check_profile_run(&c, &scenario)?;
+        }
         Ok(scenario)
     }
+}
+
+/// The inner speed profile of `[operating]`: constant `speed_rpm`, or its
+/// `profile` (which needs `speed_rpm` only as a drift's set point).
+fn check_speeds(c: &Checker, op: &OperatingSpec) -> Result<SpeedProfile, InputError> {
+    let needs_set_point = !matches!(
+        op.profile,
+        Some(ProfileSpec::Ramp { .. } | ProfileSpec::Table { .. })
+    );
+    let set_rpm = match op.speed_rpm {
+        Some(rpm) => {
+            c.positive("operating.speed_rpm", rpm, "rpm")?;
+            rpm
+        }
+        None if needs_set_point => {
+            return Err(c.fail(
+                "operating.speed_rpm",
+                "(missing)",
+                "a speed > 0 (rpm): required without a ramp or table operating.profile",
+            ));
+        }
+        None => 0.0,
+    };
+    match &op.profile {
+        None => Ok(SpeedProfile::Constant(crate::units::rad_per_s_from_rpm(
+            set_rpm,
+        ))),
+        Some(p) => check_profile(c, "operating.profile", p, set_rpm),
+    }
+}
+
+/// What a run under a changing speed needs beyond a constant one: forces
+/// the propagator can follow, and a step that resolves the acceleration
+/// (the speed may change by at most the mode tolerance per step).
+fn check_profile_run(c: &Checker, s: &Scenario) -> Result<(), InputError> {
+    let refused = [
+        ("background", !s.background.is_empty()),
+        ("impacts", !s.file.impacts.is_empty()),
+        ("unbalance_steps", !s.file.unbalance_steps.is_empty()),
+        ("bearing_defects", !s.file.bearing_defects.is_empty()),
+    ];
+    if let Some((field, _)) = refused.iter().find(|(_, present)| *present) {
+        return Err(c.fail(
+            field,
+            "present",
+            "none under a changing operating.profile (random and transient forces are \
+             simulated at a constant speed only; use a constant speed_rpm)",
+        ));
+    }
+    let plan = super::StepPlan::for_scenario(s, 0.0);
+    let end = plan.start + plan.steps as f64 * plan.time_step;
+    let speeds = s.speeds();
+    let profile = &speeds.inner;
+    let (_, top) = profile.range(plan.start, end);
+    let tolerance = s.integration.speed_tolerance();
+    c.within(
+        "integration.speed_tolerance",
+        tolerance,
+        1e-6,
+        0.1,
+        "1e-6 to 0.1 (fraction of the top speed)",
+    )?;
+    let change = profile.max_acceleration() * plan.time_step;
+    let limit = tolerance * top;
+    if change > limit {
+        return Err(c.fail(
+            "operating.profile",
+            &format!(
+                "a speed change of {change:.3e} rad/s in one {:.3e} s step",
+                plan.time_step
+            ),
+            &format!(
+                "at most {limit:.3e} rad/s per step (integration.speed_tolerance = \
+                 {tolerance} × the top speed): a slower acceleration or a shorter \
+                 integration.time_step"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Refuses a run beyond the step and memory limits before anything is
@@ -562,6 +673,13 @@ fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
 }
 
 impl Scenario {
+    /// Both spools' speeds against time: the `profile` (or the constant
+    /// `spin`), the outer spool at κ = `ratio` times it.
+    pub fn speeds(&self) -> SpoolSpeeds {
+        let inner = (self.profile.clone()).unwrap_or(SpeedProfile::Constant(self.spin));
+        SpoolSpeeds::at_ratio(inner, self.ratio)
+    }
+
     /// Checks that the output resampling filter can be designed for the
     /// run's internal step (a step far finer than the output period needs
     /// more taps than the filter allows). Designing it costs milliseconds,

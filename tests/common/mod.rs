@@ -83,3 +83,19 @@ pub fn undamped_hz(model: &Model) -> Vec<f64> {
 pub fn rel(a: f64, b: f64) -> f64 {
     a / b - 1.0
 }
+
+/// The synthetic run-up of the order-tracking tests: the inner spool
+/// 24 → 56 Hz (0.6 → 1.4 × 40 Hz) over `duration_s`, the outer at κ = 1.6.
+pub fn run_up_spools(
+    duration_s: f64,
+) -> (
+    rubsim::features::synthetic::SpeedProfile,
+    rubsim::features::synthetic::SpeedProfile,
+) {
+    let ramp = |f0: f64| rubsim::features::synthetic::SpeedProfile::Ramp {
+        start_hz: f0,
+        end_hz: f0 * 56.0 / 24.0,
+        duration_s,
+    };
+    (ramp(24.0), ramp(38.4))
+}

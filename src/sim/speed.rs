@@ -1,0 +1,455 @@
+//! Spool speed against time: constant (a steady operating point), a linear
+//! ramp or a piecewise-linear table (run-up, coast-down), or a slow
+//! band-limited random drift around a set point. Each gives the speed
+//! Ω(t) (rad/s), its rate Ω̇(t) (rad/s²) and the shaft angle
+//! θ(t) = ∫₀ᵗ Ω dt (rad) in closed form, so blade positions, speed-locked
+//! forces and tach pulses follow the same exact angle at any time.
+
+use std::f64::consts::TAU;
+
+use rand::{RngExt, SeedableRng, rngs::StdRng};
+use serde::{Deserialize, Serialize};
+
+use crate::input::{Checker, InputError};
+use crate::units::rad_per_s_from_rpm;
+
+/// Sinusoids summed into a drift: enough that the drift looks random over
+/// a recording, few enough that evaluating it every step stays cheap.
+const DRIFT_COMPONENTS: usize = 16;
+/// Largest drift (percent of the set point, RMS): with 16 components the
+/// speed stays within 1 ± 5.7 × this, so ≤ 10 % keeps it positive.
+const MAX_DRIFT_PERCENT: f64 = 10.0;
+
+/// A speed profile as written in a scenario (`[operating.profile]`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ProfileSpec {
+    /// From `from_rpm` to `to_rpm` linearly over [`start_s`, `end_s`] (s),
+    /// held before and after.
+    Ramp {
+        /// Speed before `start_s` (rpm).
+        from_rpm: f64,
+        /// Speed after `end_s` (rpm).
+        to_rpm: f64,
+        /// Start of the ramp (s; recording time, 0 = its first sample).
+        start_s: f64,
+        /// End of the ramp (s), after `start_s`.
+        end_s: f64,
+    },
+    /// Piecewise linear through `points` = [[t (s), speed (rpm)], …], times
+    /// strictly increasing, held before the first and after the last.
+    Table {
+        /// [t (s), speed (rpm)] points.
+        points: Vec<[f64; 2]>,
+    },
+    /// Random drift around `operating.speed_rpm`: a sum of 16 sinusoids of
+    /// random phase at frequencies spread over (0, `bandwidth_hz`], of
+    /// total RMS `percent` % of the set point; same `seed`, same drift.
+    Drift {
+        /// RMS of the drift (percent of the set point, 0 < p ≤ 10).
+        percent: f64,
+        /// Highest drift frequency (Hz, > 0).
+        bandwidth_hz: f64,
+        /// Seed of the phases and frequencies.
+        seed: u64,
+    },
+}
+
+/// One sinusoid of a drift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wave {
+    /// Amplitude relative to the set point (1).
+    pub amplitude: f64,
+    /// Angular frequency (rad/s).
+    pub omega: f64,
+    /// Phase at t = 0 (rad).
+    pub phase: f64,
+}
+
+/// A checked speed profile of one spool.
+///
+/// ```
+/// use rubsim::sim::speed::SpeedProfile;
+/// // 0 → 100 rad/s over 10 s: after the ramp the shaft has turned 500 rad.
+/// let p = SpeedProfile::table(vec![(0.0, 0.0), (10.0, 100.0)]);
+/// assert!((p.angle(10.0) - 500.0).abs() < 1e-9);
+/// assert_eq!(p.speed(20.0), 100.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpeedProfile {
+    /// Ω (rad/s) at all times.
+    Constant(f64),
+    /// Piecewise linear through (t (s), Ω (rad/s)) points, held outside;
+    /// `angles` holds θ at each point.
+    Table {
+        /// (t, Ω) points, t strictly increasing.
+        points: Vec<(f64, f64)>,
+        /// θ(t_i) (rad).
+        angles: Vec<f64>,
+    },
+    /// Ω̄ (1 + Σ a_k cos(ω_k t + φ_k)).
+    Drift {
+        /// Set point Ω̄ (rad/s).
+        mean: f64,
+        /// The sinusoids.
+        waves: Vec<Wave>,
+    },
+}
+
+impl SpeedProfile {
+    /// Piecewise linear through (t (s), Ω (rad/s)) points (t strictly
+    /// increasing, at least one point), held before the first and after
+    /// the last.
+    pub fn table(points: Vec<(f64, f64)>) -> SpeedProfile {
+        // θ from the first point on; shifted so θ(0) = 0 below.
+        let mut angles = vec![0.0];
+        for w in points.windows(2) {
+            let ((ta, wa), (tb, wb)) = (w[0], w[1]);
+            angles.push(angles[angles.len() - 1] + 0.5 * (wa + wb) * (tb - ta));
+        }
+        let mut p = SpeedProfile::Table { points, angles };
+        let at_zero = p.angle(0.0);
+        if let SpeedProfile::Table { angles, .. } = &mut p {
+            angles.iter_mut().for_each(|a| *a -= at_zero);
+        }
+        p
+    }
+
+    /// A drift around Ω̄ (rad/s) of RMS `relative` (1) over (0,
+    /// `bandwidth_hz`], from `seed`: frequencies one per equal sub-band at
+    /// a random place in it, phases uniform.
+    pub fn drift(mean: f64, relative: f64, bandwidth_hz: f64, seed: u64) -> SpeedProfile {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let amplitude = relative * (2.0 / DRIFT_COMPONENTS as f64).sqrt();
+        let waves = (0..DRIFT_COMPONENTS)
+            .map(|k| {
+                let place: f64 = rng.random();
+                let phase: f64 = rng.random();
+                Wave {
+                    amplitude,
+                    omega: TAU * bandwidth_hz * (k as f64 + 1.0 - place) / DRIFT_COMPONENTS as f64,
+                    phase: TAU * phase,
+                }
+            })
+            .collect();
+        SpeedProfile::Drift { mean, waves }
+    }
+
+    /// The same profile with every speed times `factor` (1): the outer
+    /// spool at a constant ratio κ.
+    pub fn scaled(&self, factor: f64) -> SpeedProfile {
+        match self {
+            SpeedProfile::Constant(w) => SpeedProfile::Constant(factor * w),
+            SpeedProfile::Table { points, angles } => SpeedProfile::Table {
+                points: points.iter().map(|(t, w)| (*t, factor * w)).collect(),
+                angles: angles.iter().map(|a| factor * a).collect(),
+            },
+            SpeedProfile::Drift { mean, waves } => SpeedProfile::Drift {
+                mean: factor * mean,
+                waves: waves.clone(),
+            },
+        }
+    }
+
+    /// Whether the speed never changes.
+    pub fn is_constant(&self) -> bool {
+        matches!(self, SpeedProfile::Constant(_))
+    }
+
+    /// The table segment holding t: `None` before the first point, else
+    /// the index of the point at or before t.
+    fn segment(points: &[(f64, f64)], t: f64) -> Option<usize> {
+        points.iter().rposition(|p| p.0 <= t)
+    }
+
+    /// Ω(t) (rad/s).
+    pub fn speed(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(w) => *w,
+            SpeedProfile::Table { points, .. } => match Self::segment(points, t) {
+                None => points[0].1,
+                Some(k) if k + 1 == points.len() => points[k].1,
+                Some(k) => {
+                    let ((ta, wa), (tb, wb)) = (points[k], points[k + 1]);
+                    wa + (wb - wa) * (t - ta) / (tb - ta)
+                }
+            },
+            SpeedProfile::Drift { mean, waves } => {
+                mean * (1.0
+                    + (waves.iter())
+                        .map(|w| w.amplitude * (w.omega * t + w.phase).cos())
+                        .sum::<f64>())
+            }
+        }
+    }
+
+    /// Ω̇(t) (rad/s²); at a table point, the rate of the segment after it.
+    pub fn acceleration(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(_) => 0.0,
+            SpeedProfile::Table { points, .. } => match Self::segment(points, t) {
+                Some(k) if k + 1 < points.len() => {
+                    let ((ta, wa), (tb, wb)) = (points[k], points[k + 1]);
+                    (wb - wa) / (tb - ta)
+                }
+                _ => 0.0,
+            },
+            SpeedProfile::Drift { mean, waves } => {
+                -mean
+                    * (waves.iter())
+                        .map(|w| w.amplitude * w.omega * (w.omega * t + w.phase).sin())
+                        .sum::<f64>()
+            }
+        }
+    }
+
+    /// θ(t) = ∫₀ᵗ Ω dt (rad), exact.
+    pub fn angle(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Constant(w) => w * t,
+            SpeedProfile::Table { points, angles } => {
+                let k = Self::segment(points, t).unwrap_or(0);
+                let (ta, wa) = points[k];
+                angles[k] + 0.5 * (wa + self.speed(t)) * (t - ta)
+            }
+            SpeedProfile::Drift { mean, waves } => {
+                mean * (t
+                    + (waves.iter())
+                        .map(|w| {
+                            w.amplitude / w.omega * ((w.omega * t + w.phase).sin() - w.phase.sin())
+                        })
+                        .sum::<f64>())
+            }
+        }
+    }
+
+    /// An upper bound of |Ω̇| over all time (rad/s²): the steepest table
+    /// segment, or Ω̄ Σ a_k ω_k for a drift.
+    pub fn max_acceleration(&self) -> f64 {
+        match self {
+            SpeedProfile::Constant(_) => 0.0,
+            SpeedProfile::Table { points, .. } => (points.windows(2))
+                .map(|w| ((w[1].1 - w[0].1) / (w[1].0 - w[0].0)).abs())
+                .fold(0.0, f64::max),
+            SpeedProfile::Drift { mean, waves } => {
+                mean * waves.iter().map(|w| w.amplitude * w.omega).sum::<f64>()
+            }
+        }
+    }
+
+    /// The lowest and highest speed over [from, to] (s) (rad/s): exact for
+    /// constant and table profiles, sampled at 1/64 of the fastest drift
+    /// period for a drift.
+    pub fn range(&self, from: f64, to: f64) -> (f64, f64) {
+        let samples: Vec<f64> = match self {
+            SpeedProfile::Constant(w) => vec![*w],
+            SpeedProfile::Table { points, .. } => (points.iter())
+                .filter(|p| p.0 > from && p.0 < to)
+                .map(|p| p.1)
+                .chain([self.speed(from), self.speed(to)])
+                .collect(),
+            SpeedProfile::Drift { waves, .. } => {
+                let fastest = waves.iter().map(|w| w.omega).fold(0.0, f64::max);
+                let dt = TAU / fastest / 64.0;
+                let n = ((to - from) / dt).ceil().max(1.0) as usize;
+                (0..=n)
+                    .map(|k| self.speed(from + (to - from) * k as f64 / n as f64))
+                    .collect()
+            }
+        };
+        samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), w| {
+                (lo.min(*w), hi.max(*w))
+            })
+    }
+}
+
+/// The speeds of both spools.
+///
+/// ```
+/// use rubsim::sim::speed::{SpeedProfile, SpoolSpeeds};
+/// use rubsim::sim::excitation::SpoolRef;
+/// let s = SpoolSpeeds::at_ratio(SpeedProfile::Constant(100.0), 1.5);
+/// assert_eq!(s.speed(SpoolRef::Outer, 3.0), 150.0);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpoolSpeeds {
+    /// Inner spool Ω1(t).
+    pub inner: SpeedProfile,
+    /// Outer spool Ω2(t).
+    pub outer: SpeedProfile,
+}
+
+impl SpoolSpeeds {
+    /// The outer spool at the constant ratio κ = Ω2/Ω1 (1).
+    pub fn at_ratio(inner: SpeedProfile, ratio: f64) -> SpoolSpeeds {
+        SpoolSpeeds {
+            outer: inner.scaled(ratio),
+            inner,
+        }
+    }
+
+    /// Whether neither spool's speed changes.
+    pub fn is_constant(&self) -> bool {
+        self.inner.is_constant() && self.outer.is_constant()
+    }
+
+    /// The profile of a spool.
+    pub fn of(&self, spool: super::excitation::SpoolRef) -> &SpeedProfile {
+        match spool {
+            super::excitation::SpoolRef::Inner => &self.inner,
+            super::excitation::SpoolRef::Outer => &self.outer,
+        }
+    }
+
+    /// Ω of a spool at t (s) (rad/s).
+    pub fn speed(&self, spool: super::excitation::SpoolRef, t: f64) -> f64 {
+        self.of(spool).speed(t)
+    }
+}
+
+/// Checks `[operating.profile]` (or `[operating.outer_profile]`, named by
+/// `field`); `set_rpm` is the set point a drift varies around (rpm).
+pub(crate) fn check_profile(
+    c: &Checker,
+    field: &str,
+    spec: &ProfileSpec,
+    set_rpm: f64,
+) -> Result<SpeedProfile, InputError> {
+    let speed = |at: &str, rpm: f64| {
+        c.within(
+            &format!("{field}.{at}"),
+            rpm,
+            0.0,
+            f64::MAX,
+            "a finite speed ≥ 0 (rpm)",
+        )
+        .map(|()| rad_per_s_from_rpm(rpm))
+    };
+    match spec {
+        ProfileSpec::Ramp {
+            from_rpm,
+            to_rpm,
+            start_s,
+            end_s,
+        } => {
+            let from = speed("from_rpm", *from_rpm)?;
+            let to = speed("to_rpm", *to_rpm)?;
+            c.finite(&format!("{field}.start_s"), *start_s)?;
+            c.finite(&format!("{field}.end_s"), *end_s)?;
+            if end_s <= start_s {
+                return Err(c.fail(
+                    &format!("{field}.end_s"),
+                    &crate::input::number(*end_s),
+                    &format!("a time after {field}.start_s = {start_s} s"),
+                ));
+            }
+            Ok(SpeedProfile::table(vec![(*start_s, from), (*end_s, to)]))
+        }
+        ProfileSpec::Table { points } => {
+            if points.is_empty() {
+                return Err(c.fail(&format!("{field}.points"), "[]", "at least one point"));
+            }
+            let mut checked = Vec::with_capacity(points.len());
+            for (i, [t, rpm]) in points.iter().enumerate() {
+                c.finite(&format!("{field}.points[{i}][0]"), *t)?;
+                if i > 0 && *t <= points[i - 1][0] {
+                    return Err(c.fail(
+                        &format!("{field}.points[{i}][0]"),
+                        &crate::input::number(*t),
+                        &format!(
+                            "a time after the previous point's ({} s): times strictly increasing",
+                            points[i - 1][0]
+                        ),
+                    ));
+                }
+                checked.push((*t, speed(&format!("points[{i}][1]"), *rpm)?));
+            }
+            Ok(SpeedProfile::table(checked))
+        }
+        ProfileSpec::Drift {
+            percent,
+            bandwidth_hz,
+            seed,
+        } => {
+            c.within(
+                &format!("{field}.percent"),
+                *percent,
+                f64::MIN_POSITIVE,
+                MAX_DRIFT_PERCENT,
+                "0 < percent ≤ 10 (RMS, % of operating.speed_rpm)",
+            )?;
+            c.positive(&format!("{field}.bandwidth_hz"), *bandwidth_hz, "Hz")?;
+            Ok(SpeedProfile::drift(
+                rad_per_s_from_rpm(set_rpm),
+                percent / 100.0,
+                *bandwidth_hz,
+                *seed,
+            ))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// θ by the trapezoidal rule at a fine step, against the closed form.
+    fn check_angle(p: &SpeedProfile, from: f64, to: f64) {
+        let n = 200_000;
+        let h = (to - from) / n as f64;
+        let mut theta = p.angle(from);
+        for k in 0..n {
+            let t = from + k as f64 * h;
+            theta += 0.5 * h * (p.speed(t) + p.speed(t + h));
+        }
+        let scale = p.angle(to).abs().max(1.0);
+        assert!(
+            (theta - p.angle(to)).abs() < 1e-7 * scale,
+            "{theta} vs {}",
+            p.angle(to)
+        );
+    }
+
+    #[test]
+    fn angles_are_the_integral_of_the_speed() {
+        check_angle(
+            &SpeedProfile::table(vec![(-1.0, 10.0), (2.0, 50.0), (3.0, 20.0)]),
+            -3.0,
+            5.0,
+        );
+        check_angle(&SpeedProfile::drift(300.0, 0.02, 2.0, 7), -1.0, 10.0);
+        let p = SpeedProfile::table(vec![(1.0, 10.0), (2.0, 50.0)]);
+        assert_eq!(p.angle(0.0), 0.0);
+        assert!((p.angle(3.0) - (10.0 + 30.0 + 50.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn acceleration_is_the_derivative_of_the_speed() {
+        let p = SpeedProfile::drift(300.0, 0.05, 3.0, 11);
+        let h = 1e-5;
+        for t in [0.0, 0.37, 4.2] {
+            let numeric = (p.speed(t + h) - p.speed(t - h)) / (2.0 * h);
+            assert!((numeric - p.acceleration(t)).abs() < 1e-6 * p.acceleration(t).abs().max(1.0));
+        }
+        let r = SpeedProfile::table(vec![(0.0, 0.0), (4.0, 100.0)]);
+        assert_eq!(r.acceleration(1.0), 25.0);
+        assert_eq!(r.acceleration(5.0), 0.0);
+    }
+
+    #[test]
+    fn a_drift_has_its_rms_and_is_reproducible() {
+        let p = SpeedProfile::drift(100.0, 0.03, 1.0, 5);
+        assert_eq!(p, SpeedProfile::drift(100.0, 0.03, 1.0, 5));
+        assert_ne!(p, SpeedProfile::drift(100.0, 0.03, 1.0, 6));
+        // Over 200 s (≥ 12 periods of the slowest wave) the RMS of the
+        // relative drift is √(Σ a²/2) = 3 % within the beat of the waves.
+        let n = 200_000;
+        let ms: f64 = (0..n)
+            .map(|k| (p.speed(k as f64 * 1e-3) / 100.0 - 1.0).powi(2))
+            .sum::<f64>()
+            / n as f64;
+        assert!((ms.sqrt() - 0.03).abs() < 0.003, "{}", ms.sqrt());
+    }
+}

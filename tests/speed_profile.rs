@@ -1,0 +1,398 @@
+//! Speed profiles (run-up, coast-down, drift) in the simulator: a constant
+//! profile through the propagator equals the closed form, the propagator
+//! under a fast ramp equals a plain Newmark integration with the speed
+//! re-evaluated every step, tach pulses follow the integrated angle, and
+//! computed order tracking puts a rub run-up's impacts at order N.
+
+use std::path::Path;
+
+use rubsim::features::order_tracking::{AngleSignal, ShaftAngle};
+use rubsim::features::window::Window;
+use rubsim::model::{DOF_PER_NODE as DOF, Model};
+use rubsim::sim::excitation::SpoolRef;
+use rubsim::sim::scenario::ScenarioFile;
+use rubsim::sim::{Response, Scenario, simulate};
+
+fn default_model() -> Model {
+    Model::from_toml(rubsim::cli::DEFAULT_MODEL, Path::new("drbc.toml")).unwrap()
+}
+
+/// A repository scenario with `settle` and `duration` (s) replaced and
+/// `profile` (TOML lines of `[operating.profile]`, or "") added.
+fn scenario(file: &str, settle: f64, duration: f64, profile: &str) -> Scenario {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenarios").join(file)).unwrap();
+    let mut text: String = text
+        .lines()
+        .map(|l| match l.split('=').next().map(str::trim) {
+            Some("settle") => format!("settle = {settle}"),
+            Some("duration") => format!("duration = {duration}"),
+            _ => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    if !profile.is_empty() {
+        let at = text.find("ratio = ").unwrap();
+        let end = at + text[at..].find('\n').unwrap();
+        text.insert_str(end, &format!("\n[operating.profile]\n{profile}"));
+    }
+    let file: ScenarioFile = toml::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+    let name = file_name(&file.name);
+    Scenario::check(file, default_model(), Path::new(&name)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn file_name(name: &str) -> String {
+    format!("{name}.toml")
+}
+
+/// Largest |a − b| over the largest |b| of every channel.
+fn relative_difference(a: &Response, b: &Response) -> f64 {
+    (a.channels.iter().zip(&b.channels))
+        .map(|(x, y)| {
+            let peak = y.samples.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let diff =
+                (x.samples.iter().zip(&y.samples)).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+            diff / peak
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn a_constant_profile_through_the_propagator_equals_the_closed_form() {
+    // A one-point table is a constant speed, but not the `Constant`
+    // profile: the run takes the step-by-step propagator and the re-formed
+    // Newmark path, so this compares them with today's closed form.
+    let constant = "kind = \"table\"\npoints = [[0.0, 2400.0]]";
+    for (file, settle) in [
+        ("paper_fig09_healthy_k1.6.toml", 0.0),
+        ("paper_fig10_rub_k1.6.toml", 0.1),
+    ] {
+        let today = simulate(&scenario(file, settle, 0.25, "")).unwrap();
+        let profiled = simulate(&scenario(file, settle, 0.25, constant)).unwrap();
+        let diff = relative_difference(&profiled, &today);
+        println!("{file}: largest relative difference {diff:.3e}");
+        assert!(diff < 1e-9, "{file}: {diff:.3e}");
+    }
+}
+
+/// A plain modal Newmark integration (β = ¼, γ = ½) of the linear response
+/// to the unbalances, with D(Ω1(t)) and the forces re-evaluated every
+/// sub-step (`sub` per step of `s`'s grid) and the unbalance force
+/// m e (ω² (cos φ, sin φ) + `accel_sign` ω̇ (sin φ, −cos φ)); from the
+/// steady state at the start. The probes of `s` at every grid step from
+/// t = 0, like `run_reduced`'s.
+fn reference_newmark(
+    s: &Scenario,
+    reduced: &rubsim::modal::ReducedSystem,
+    sub: usize,
+    accel_sign: f64,
+) -> Vec<Vec<f64>> {
+    use nalgebra::{DMatrix, DVector};
+    let plan = rubsim::sim::StepPlan::for_scenario(s, 0.0);
+    let r = reduced.size();
+    let phi = reduced.basis();
+    let w2 = reduced.omega_squared();
+    let speeds = s.speeds();
+    let p = &speeds.inner;
+    let force = |t: f64| -> DVector<f64> {
+        let mut f = DVector::zeros(r);
+        for u in &s.unbalance {
+            let angle = u.speed_factor * p.angle(t) + u.phase;
+            let (w, dw) = (
+                u.speed_factor * p.speed(t),
+                u.speed_factor * p.acceleration(t),
+            );
+            let fx = u.moment * (w * w * angle.cos() + accel_sign * dw * angle.sin());
+            let fy = u.moment * (w * w * angle.sin() - accel_sign * dw * angle.cos());
+            for j in 0..r {
+                f[j] += fx * phi[(DOF * u.node, j)] + fy * phi[(DOF * u.node + 1, j)];
+            }
+        }
+        f
+    };
+    let damping = |t: f64| {
+        let d = reduced.damping_at(p.speed(t), s.ratio);
+        DMatrix::from_fn(r, r, |i, j| d[(i, j)])
+    };
+    // Steady state at the start speed (constant until t = 0).
+    let t0 = plan.start;
+    let (mut q, mut v) = (DVector::zeros(r), DVector::zeros(r));
+    for ph in rubsim::sim::linear::phasors(s) {
+        let amp = rubsim::sim::linear::modal_amplitude(s, reduced, &ph);
+        let turn = nalgebra::Complex::from_polar(1.0, ph.omega * t0);
+        for j in 0..r {
+            let z = amp[j] * turn;
+            q[j] += z.re;
+            v[j] += (z * nalgebra::Complex::new(0.0, ph.omega)).re;
+        }
+    }
+    let lambda = DVector::from_column_slice(w2);
+    let accel = |t: f64, q: &DVector<f64>, v: &DVector<f64>| {
+        force(t) - damping(t) * v - lambda.component_mul(q)
+    };
+    let mut a = accel(t0, &q, &v);
+    let h = plan.time_step / sub as f64;
+    let (a0, a1, a2) = (4.0 / (h * h), 2.0 / h, 4.0 / h);
+    let rows: Vec<DVector<f64>> = (s.outputs.iter())
+        .map(|o| DVector::from_fn(r, |j, _| phi[(o.dof(), j)]))
+        .collect();
+    let mut out = vec![Vec::new(); s.outputs.len()];
+    for step in 0..plan.steps {
+        for k in 0..sub {
+            let t = t0 + (step * sub + k + 1) as f64 * h;
+            let d = damping(t);
+            let mut m = d.clone() * a1;
+            for i in 0..r {
+                m[(i, i)] += a0 + w2[i];
+            }
+            let rhs = force(t) + (&q * a0 + &v * a2 + &a) + &d * (&q * a1 + &v);
+            let q_new = m.lu().solve(&rhs).unwrap();
+            let a_new = (&q_new - &q) * a0 - &v * a2 - &a;
+            v = (&q_new - &q) * a1 - &v;
+            (q, a) = (q_new, a_new);
+        }
+        let t = t0 + (step + 1) as f64 * plan.time_step;
+        if t < -1e-12 {
+            continue;
+        }
+        for ((o, row), series) in s.outputs.iter().zip(&rows).zip(out.iter_mut()) {
+            let state = match o.quantity {
+                rubsim::sim::scenario::Quantity::Displacement => &q,
+                rubsim::sim::scenario::Quantity::Velocity => &v,
+                rubsim::sim::scenario::Quantity::Acceleration => &a,
+            };
+            series.push(row.dot(state));
+        }
+    }
+    out
+}
+
+/// Largest |a − b| over the largest |b| of every series pair, over the
+/// samples both have.
+fn series_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    (a.iter().zip(b))
+        .map(|(x, y)| {
+            let peak = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let diff = (x.iter().zip(y)).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+            diff / peak
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
+    // 1200 → 4800 rpm in 0.5 s through the first inner forward critical
+    // (~3150 rpm): Ω̇ = 754 rad/s², up to 7 % of ω² at 1× — enough that a
+    // wrong sign of the angular-acceleration force shows.
+    let ramp = "kind = \"ramp\"\nfrom_rpm = 1200.0\nto_rpm = 4800.0\nstart_s = 0.0\nend_s = 0.5";
+    let mut s = scenario("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, ramp);
+    s.integration.basis_cutoff_hz = Some(250.0);
+    let reduced = rubsim::sim::default_basis(&s).unwrap();
+    // Sub-steps 8 vs 4 differ by 4.5e-5 of the peak: the reference is
+    // within ~1.5e-5 (second order).
+    let reference = reference_newmark(&s, &reduced, 8, 1.0);
+    let wrong_sign = reference_newmark(&s, &reduced, 8, -1.0);
+    let error = |tolerance: f64| {
+        let mut s = s.clone();
+        s.integration.speed_tolerance = Some(tolerance);
+        let raw = rubsim::sim::run_reduced(&s, &reduced, 0.0, false).unwrap();
+        series_difference(&raw.probes, &reference)
+    };
+    let default = rubsim::sim::scenario::DEFAULT_SPEED_TOLERANCE;
+    let (diff, finer) = (error(default), error(default / 4.0));
+    let sign = series_difference(&wrong_sign, &reference);
+    println!(
+        "{} modes: propagator vs Newmark {diff:.3e} of the peak ({finer:.3e} at a quarter of the \
+         tolerance); the Ω̇ force reversed moves the reference by {sign:.3e}",
+        reduced.size(),
+    );
+    // Measured 9.6e-5 at the default tolerance, 2.3e-5 at a quarter.
+    assert!(diff < 2e-4, "{diff:.3e}");
+    assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
+    assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
+}
+
+/// The first inner forward critical speed `rubsim campbell --ratio 1.6`
+/// reports for the built-in model (rpm): its default basis and speed grid.
+fn campbell_critical_rpm() -> f64 {
+    use rubsim::fe::SystemMatrices;
+    use rubsim::modal::{Campbell, ReducedSystem};
+    let system = SystemMatrices::assemble(&default_model());
+    let reduced = ReducedSystem::new(&system, rubsim::modal::DEFAULT_BASIS).unwrap();
+    let speeds: Vec<f64> = (0..100).map(|k| 15000.0 * k as f64 / 99.0).collect();
+    Campbell::compute(&reduced, &speeds, 1.6, 16)
+        .unwrap()
+        .inner_forward_critical_rpm()[0]
+}
+
+/// The speed (rpm) at which the forward 1× amplitude of the probe pair
+/// (x, y) = channels `x`, `x + 1` of `r` peaks: (x + iy) e^{−iθ1} averaged
+/// over 8 revolutions, read at each window's mean speed.
+fn peak_1x_rpm(r: &Response, x: usize) -> (f64, f64) {
+    let fs = r.sample_rate_hz;
+    let inner = &r.spools[0];
+    let pulses = &inner.pulse_times_s;
+    let (xs, ys) = (&r.channels[x].samples, &r.channels[x + 1].samples);
+    let mut best = (0.0, 0.0);
+    for w in pulses.windows(9) {
+        let (a, b) = ((w[0] * fs).ceil() as usize, (w[8] * fs).floor() as usize);
+        // The angle is linear between pulses to well under a degree at
+        // these accelerations; read it from the pulses themselves.
+        let mut sum = nalgebra::Complex::new(0.0, 0.0);
+        for k in a..b {
+            let t = k as f64 / fs;
+            let n = w.partition_point(|p| *p <= t) - 1;
+            let angle = std::f64::consts::TAU * (n as f64 + (t - w[n]) / (w[n + 1] - w[n]));
+            sum +=
+                nalgebra::Complex::new(xs[k], ys[k]) * nalgebra::Complex::from_polar(1.0, -angle);
+        }
+        let amplitude = sum.norm() / (b - a) as f64;
+        if amplitude > best.1 {
+            let rpm = inner.speed_rpm[a..b].iter().sum::<f64>() / (b - a) as f64;
+            best = (rpm, amplitude);
+        }
+    }
+    best
+}
+
+#[test]
+fn a_run_up_peaks_at_the_critical_speed_and_the_peak_lags_with_the_sweep_rate() {
+    let critical = campbell_critical_rpm();
+    let sweep = |from: f64, to: f64, seconds: f64| {
+        let profile = format!(
+            "kind = \"ramp\"\nfrom_rpm = {}\nto_rpm = {}\nstart_s = 0.0\nend_s = {seconds}",
+            from * critical,
+            to * critical
+        );
+        let mut s = scenario("paper_fig09_healthy_k1.6.toml", 0.0, seconds, &profile);
+        // Only the inner unbalance: its 1× is what crosses the inner
+        // critical. A coarse output (basis to 614 Hz) keeps it fast; the
+        // 52.6 Hz mode is far inside.
+        s.unbalance.truncate(1);
+        s.integration.output_rate_hz = 1024.0;
+        simulate(&s).unwrap()
+    };
+    let mut peaks = Vec::new();
+    for seconds in [20.0, 5.0] {
+        let up = sweep(0.6, 1.4, seconds);
+        let down = sweep(1.4, 0.6, seconds);
+        let (casing_up, rotor_up) = (peak_1x_rpm(&up, 0), peak_1x_rpm(&up, 2));
+        let (casing_down, rotor_down) = (peak_1x_rpm(&down, 0), peak_1x_rpm(&down, 2));
+        println!(
+            "{seconds} s sweep: casing 1× peak at {:.1} rpm up, {:.1} rpm down; rotor at {:.1} up, {:.1} down (critical {critical:.1} rpm)",
+            casing_up.0, casing_down.0, rotor_up.0, rotor_down.0
+        );
+        peaks.push((casing_up.0, casing_down.0));
+    }
+    // Measured: 20 s: 3207.0 up, 3109.3 down; 5 s: 3274.2 up, 3052.7 down
+    // (critical 3153.5 rpm).
+    let (slow, fast) = (peaks[0], peaks[1]);
+    for rpm in [slow.0, slow.1] {
+        assert!((rpm / critical - 1.0).abs() < 0.03, "{rpm} vs {critical}");
+    }
+    // The response lags the forcing: the peak comes late on a run-up, early
+    // on a coast-down, the more so the faster the sweep.
+    assert!(fast.0 > slow.0 && slow.0 > critical, "{peaks:?}");
+    assert!(fast.1 < slow.1 && slow.1 < critical, "{peaks:?}");
+    // A lightly damped mode swept at rate α shifts its peak by ∝ √α (Lewis
+    // 1932): 4× the rate, 2× the split between run-up and coast-down
+    // (measured 2.27).
+    let split = (fast.0 - fast.1) / (slow.0 - slow.1);
+    assert!((1.6..3.0).contains(&split), "{split}");
+}
+
+#[test]
+fn tach_pulses_count_the_integrated_revolutions() {
+    for profile in [
+        "kind = \"table\"\npoints = [[0.0, 1000.0], [1.0, 3000.0], [2.0, 2500.0]]",
+        "kind = \"drift\"\npercent = 5.0\nbandwidth_hz = 2.0\nseed = 3",
+    ] {
+        let mut s = scenario("paper_fig09_healthy_k1.6.toml", 0.0, 3.0, profile);
+        s.integration.output_rate_hz = 1024.0;
+        let r = simulate(&s).unwrap();
+        for (track, spool) in r.spools.iter().zip([SpoolRef::Inner, SpoolRef::Outer]) {
+            let speeds = s.speeds();
+            let p = speeds.of(spool);
+            let turns = (p.angle(3.0) - p.angle(0.0)) / std::f64::consts::TAU;
+            let count = track.pulse_times_s.len() as f64;
+            println!("{}: {count} pulses, θ(T)/2π = {turns:.4}", track.spool);
+            assert!((count - turns).abs() <= 1.0, "{count} vs {turns}");
+            // Each pulse at a whole turn of the integrated angle.
+            for (n, t) in track.pulse_times_s.iter().enumerate() {
+                let at = (p.angle(*t) - p.angle(0.0)) / std::f64::consts::TAU;
+                assert!((at - (n + 1) as f64).abs() < 1e-9, "{at}");
+            }
+            // The speed channel is the profile's true speed.
+            let k = 1500;
+            let rpm = p.speed(k as f64 / r.sample_rate_hz) * 60.0 / std::f64::consts::TAU;
+            assert!((track.speed_rpm[k] - rpm).abs() < 1e-9 * rpm);
+        }
+    }
+}
+
+#[test]
+fn the_run_up_scenarios_sweep_0_6_to_1_4_of_the_critical_speed() {
+    let critical = campbell_critical_rpm();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    for (file, from, to) in [
+        ("runup_healthy.toml", 0.6, 1.4),
+        ("runup_rub.toml", 0.6, 1.4),
+        ("coastdown_healthy.toml", 1.4, 0.6),
+    ] {
+        let s = Scenario::load(&root.join(file)).unwrap_or_else(|e| panic!("{e}"));
+        let speeds = s.speeds();
+        let rpm = |t: f64| speeds.inner.speed(t) * 60.0 / std::f64::consts::TAU;
+        let duration = s.integration.duration;
+        assert!(
+            (rpm(0.0) / critical - from).abs() < 1e-4,
+            "{file}: {}",
+            rpm(0.0)
+        );
+        assert!(
+            (rpm(duration) / critical - to).abs() < 1e-4,
+            "{file}: {}",
+            rpm(duration)
+        );
+        assert_eq!(duration, 20.0, "{file}");
+    }
+}
+
+#[test]
+fn in_a_rub_run_up_every_blade_passage_through_the_dent_is_one_contact() {
+    // 2000 → 3000 rpm in 0.5 s: the blades sit at 2πi/N + θ1(t), so the
+    // contacts count the passages of the integrated angle (at the start
+    // speed held, 0.5 s would give 20 % fewer).
+    let ramp = "kind = \"ramp\"\nfrom_rpm = 2000.0\nto_rpm = 3000.0\nstart_s = 0.0\nend_s = 0.5";
+    let mut s = scenario("paper_fig10_rub_k1.6.toml", 0.1, 0.5, ramp);
+    // A 5120 Hz output: a basis to 3 kHz, so the ≈ 330 speed segments'
+    // eigendecompositions stay cheap.
+    s.integration.output_rate_hz = 5120.0;
+    let r = simulate(&s).unwrap();
+    let blades = s.rub.as_ref().unwrap().blades as f64;
+    let passages = blades * r.spools[0].revolutions;
+    println!(
+        "{} contacts, {passages:.2} blade passages, {} tach pulses",
+        r.events.len(),
+        r.spools[0].pulse_times_s.len()
+    );
+    assert!(
+        (r.events.len() as f64 - passages).abs() <= blades,
+        "{}",
+        r.events.len()
+    );
+    assert!((r.spools[0].pulse_times_s.len() as f64 - r.spools[0].revolutions).abs() <= 1.0);
+    // Computed order tracking on the tach puts the impacts at order N: the
+    // casing acceleration resampled to θ1, its largest line within N ± 0.5
+    // orders (bins 1/20 order apart, corrected between bins) within 0.05.
+    let casing = (r.channels.iter())
+        .find(|c| c.name == "node44_x_acceleration")
+        .unwrap();
+    let angle = ShaftAngle::from_pulses("inner tach", &r.spools[0].pulse_times_s).unwrap();
+    let resampled =
+        AngleSignal::new(&casing.samples, r.sample_rate_hz, &angle, 3.0 * blades).unwrap();
+    let line = (resampled.order_spectrum(Window::Hann).unwrap())
+        .line(blades, 0.5)
+        .unwrap();
+    println!("impact line at order {:.4}", line.order);
+    assert!((line.order - blades).abs() < 0.05, "{}", line.order);
+}
