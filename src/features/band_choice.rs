@@ -98,7 +98,11 @@ pub fn prominent_band(
         if band.width_hz() < (MIN_HARMONICS as f64 + 0.5) * f0_hz {
             continue;
         }
-        let envelope = envelope_spectrum(bank, &band, window, highest_hz)?;
+        // Only lines within the band's width count, so the envelope needs
+        // to reach no higher: its rate then follows the band, not the
+        // harmonics (a quarter of the samples in a 1 kHz band).
+        let reach_hz = highest_hz.min(band.width_hz() + (LINE_HALF_WIDTH_BINS + 1) as f64 * df);
+        let envelope = envelope_spectrum(bank, &band, window, reach_hz)?;
         let Some(prominence) = line_prominence(&envelope, f0_hz, harmonics, band.width_hz()) else {
             continue;
         };

@@ -308,42 +308,65 @@ impl AngleSignal {
 /// x[n] · sinc(u − n) · Blackman(u − n) over the 2 × 16 nearest samples
 /// (zero outside the record).
 fn interpolate(x: &[f64], u: f64) -> f64 {
-    let table = kernel_table();
     let base = u.floor();
-    let frac = u - base;
-    let base = base as i64;
-    let mut sum = 0.0;
-    for tap in -(HALF_TAPS as i64 - 1)..=HALF_TAPS as i64 {
-        let n = base + tap;
-        if n < 0 || n as usize >= x.len() {
-            continue;
+    let (phase, w) = kernel_phase(u - base);
+    let (lo, hi) = (&kernel_table()[phase], &kernel_table()[phase + 1]);
+    let first = base as i64 - (HALF_TAPS as i64 - 1);
+    if first >= 0 && first as usize + TAPS <= x.len() {
+        // Four partial sums: the taps are independent, one running sum
+        // would wait on every addition.
+        let x = &x[first as usize..first as usize + TAPS];
+        let mut sums = [0.0; 4];
+        for ((x, lo), hi) in (x.chunks_exact(4))
+            .zip(lo.chunks_exact(4))
+            .zip(hi.chunks_exact(4))
+        {
+            for i in 0..4 {
+                sums[i] += x[i] * (lo[i] * (1.0 - w) + hi[i] * w);
+            }
         }
-        // Kernel argument u − n = frac − tap ∈ (−16, 16), read off the table.
-        let pos = (frac - tap as f64 + HALF_TAPS as f64) * KERNEL_PHASES as f64;
-        let i = (pos.floor() as usize).min(table.len() - 2);
-        let w = pos - i as f64;
-        sum += x[n as usize] * (table[i] * (1.0 - w) + table[i + 1] * w);
+        return (sums[0] + sums[1]) + (sums[2] + sums[3]);
     }
-    sum
+    (0..TAPS)
+        .filter_map(|t| {
+            let n = first + t as i64;
+            (n >= 0 && (n as usize) < x.len())
+                .then(|| x[n as usize] * (lo[t] * (1.0 - w) + hi[t] * w))
+        })
+        .sum()
+}
+
+/// Taps of the interpolation kernel.
+const TAPS: usize = 2 * HALF_TAPS;
+
+/// The kernel's table row at or below `frac` ∈ [0, 1) (in 1/512 sample)
+/// and the weight of the next row.
+fn kernel_phase(frac: f64) -> (usize, f64) {
+    let pos = frac * KERNEL_PHASES as f64;
+    let phase = (pos.floor() as usize).min(KERNEL_PHASES - 1);
+    (phase, pos - phase as f64)
 }
 
 /// sinc(v) · Blackman window over |v| < 16, tabulated every 1/512 sample
-/// from v = −16 to 16, so a tap is two table reads, not a sine and two
-/// cosines.
-fn kernel_table() -> &'static [f64] {
-    static TABLE: OnceLock<Vec<f64>> = OnceLock::new();
+/// by phase: row p holds the kernel of the 32 taps n − ⌊u⌋ = −15 … 16 for
+/// u − ⌊u⌋ = p / 512 (rows 0 … 512), so one sample reads two contiguous
+/// rows, not a sine and two cosines per tap.
+fn kernel_table() -> &'static [[f64; TAPS]] {
+    static TABLE: OnceLock<Vec<[f64; TAPS]>> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let points = 2 * HALF_TAPS * KERNEL_PHASES + 1;
-        (0..points)
-            .map(|i| {
-                let v = i as f64 / KERNEL_PHASES as f64 - HALF_TAPS as f64;
-                let sinc = if v == 0.0 {
-                    1.0
-                } else {
-                    (PI * v).sin() / (PI * v)
-                };
-                let phase = PI * v / HALF_TAPS as f64;
-                sinc * (0.42 + 0.5 * phase.cos() + 0.08 * (2.0 * phase).cos())
+        (0..=KERNEL_PHASES)
+            .map(|p| {
+                let frac = p as f64 / KERNEL_PHASES as f64;
+                std::array::from_fn(|t| {
+                    let v = frac - (t as f64 - (HALF_TAPS as f64 - 1.0));
+                    let sinc = if v == 0.0 {
+                        1.0
+                    } else {
+                        (PI * v).sin() / (PI * v)
+                    };
+                    let phase = PI * v / HALF_TAPS as f64;
+                    sinc * (0.42 + 0.5 * phase.cos() + 0.08 * (2.0 * phase).cos())
+                })
             })
             .collect()
     })

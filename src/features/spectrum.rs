@@ -100,11 +100,10 @@ impl Spectrum {
         check_positive("sample_rate_hz", sample_rate_hz)?;
         check_signal("signal", signal, 8)?;
         let n = signal.len();
-        let w = window.coefficients(n);
-        let mut buffer: Vec<f64> = signal.iter().zip(w.iter()).map(|(x, w)| x * w).collect();
+        let w = window.samples(n);
+        let mut buffer: Vec<f64> = signal.iter().zip(&w.values).map(|(x, w)| x * w).collect();
         let bins = real_spectrum(&mut buffer);
-        let coherent: f64 = w.iter().sum();
-        let energy: f64 = w.iter().map(|w| w * w).sum();
+        let (coherent, energy) = (w.sum, w.sum_of_squares);
         let mut spectrum = Self {
             resolution_hz: sample_rate_hz / n as f64,
             window,

@@ -44,8 +44,8 @@ impl Psd {
         check_positive("sample_rate_hz", sample_rate_hz)?;
         check_signal("signal", signal, 8)?;
         let len = config.segments.frame_len;
-        let w = config.window.coefficients(len);
-        let energy: f64 = w.iter().map(|w| w * w).sum();
+        let w = config.window.samples(len);
+        let energy = w.sum_of_squares;
         let plan = real_forward(len);
         let (mut input, mut output, mut scratch) = (
             plan.make_input_vec(),
@@ -55,7 +55,7 @@ impl Psd {
         let mut density = vec![0.0; output.len()];
         let mut averages = 0;
         for segment in config.segments.frames(signal)? {
-            for ((x, s), w) in input.iter_mut().zip(segment).zip(w.iter()) {
+            for ((x, s), w) in input.iter_mut().zip(segment).zip(&w.values) {
                 *x = s * w;
             }
             plan.process_with_scratch(&mut input, &mut output, &mut scratch)

@@ -8,11 +8,30 @@ use std::f64::consts::PI;
 use std::rc::Rc;
 
 /// Window samples by (window, length).
-type Cache = HashMap<(Window, usize), Rc<[f64]>>;
+type Cache = HashMap<(Window, usize), Rc<WindowSamples>>;
+
+/// Lengths kept per thread: the record, envelope and Welch lengths of a
+/// feature run are a handful, but an order spectrum's length (whole
+/// revolutions × samples per revolution) differs from record to record, and
+/// an unbounded cache grew by one window per record.
+const CACHE_CAPACITY: usize = 64;
 
 thread_local! {
-    /// Computed once per thread.
+    /// Computed once per thread and length.
     static CACHE: RefCell<Cache> = RefCell::new(HashMap::new());
+}
+
+/// The samples of a window of one length and the two sums its scalings
+/// use: Σw (the amplitude scale) and Σw² (power scale, ENBW). Summed once
+/// when computed: two serial sums over a 51 200-sample window on every
+/// spectrum were a tenth of the feature table's time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowSamples {
+    pub values: Box<[f64]>,
+    /// Σ w[n] (coherent gain × length).
+    pub sum: f64,
+    /// Σ w[n]².
+    pub sum_of_squares: f64,
 }
 
 /// A spectral window.
@@ -48,17 +67,36 @@ impl Window {
         }
     }
 
-    /// The `n` window samples (cached per thread, window and length).
-    pub fn coefficients(self, n: usize) -> Rc<[f64]> {
+    /// The `n` window samples and their sums (cached per thread, window
+    /// and length).
+    ///
+    /// ```
+    /// use rubsim::features::window::Window;
+    /// let w = Window::Hann.samples(8);
+    /// assert_eq!(w.values[0], 0.0);
+    /// assert!((w.sum - 4.0).abs() < 1e-12 && (w.sum_of_squares - 3.0).abs() < 1e-12);
+    /// ```
+    pub fn samples(self, n: usize) -> Rc<WindowSamples> {
         CACHE.with(|c| {
-            c.borrow_mut()
+            let mut cache = c.borrow_mut();
+            if cache.len() >= CACHE_CAPACITY && !cache.contains_key(&(self, n)) {
+                cache.clear();
+            }
+            cache
                 .entry((self, n))
-                .or_insert_with(|| self.compute(n))
+                .or_insert_with(|| {
+                    let values = self.compute(n);
+                    Rc::new(WindowSamples {
+                        sum: values.iter().sum(),
+                        sum_of_squares: values.iter().map(|w| w * w).sum(),
+                        values,
+                    })
+                })
                 .clone()
         })
     }
 
-    fn compute(self, n: usize) -> Rc<[f64]> {
+    fn compute(self, n: usize) -> Box<[f64]> {
         let terms = self.cosine_terms();
         (0..n)
             .map(|i| {
