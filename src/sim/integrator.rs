@@ -643,7 +643,8 @@ impl<'a> Integrator<'a> {
         dv: [f64; 2],
     ) -> BladeForce {
         let profile = &self.speeds.inner;
-        let (a1, spin, turned) = (self.newmark.a1, profile.speed(t), profile.angle(t));
+        let (turned, spin, _) = profile.state(t);
+        let a1 = self.newmark.a1;
         let mut total = BladeForce::default();
         for blade in 0..rub.blades {
             let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + turned;

@@ -223,6 +223,56 @@ impl SpeedProfile {
         }
     }
 
+    /// θ(t) (rad), Ω(t) (rad/s) and Ω̇(t) (rad/s²) together: for a drift,
+    /// one sine and cosine per wave instead of one per wave for each.
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let drift = SpeedProfile::drift(300.0, 0.01, 2.0, 7);
+    /// let (theta, omega, alpha) = drift.state(0.3);
+    /// assert!((theta - drift.angle(0.3)).abs() < 1e-12);
+    /// assert!((omega - drift.speed(0.3)).abs() < 1e-12);
+    /// assert!((alpha - drift.acceleration(0.3)).abs() < 1e-12);
+    /// ```
+    pub fn state(&self, t: f64) -> (f64, f64, f64) {
+        match self {
+            SpeedProfile::Drift { mean, waves } => {
+                let (mut angle, mut speed, mut acceleration) = (t, 1.0, 0.0);
+                for w in waves {
+                    let (sin, cos) = (w.omega * t + w.phase).sin_cos();
+                    angle += w.amplitude / w.omega * (sin - w.phase.sin());
+                    speed += w.amplitude * cos;
+                    acceleration -= w.amplitude * w.omega * sin;
+                }
+                (mean * angle, mean * speed, mean * acceleration)
+            }
+            _ => (self.angle(t), self.speed(t), self.acceleration(t)),
+        }
+    }
+
+    /// The time (s) at which the angle has grown by `turn` (rad, > 0) from
+    /// its value at `t` (s): Newton's method on θ(t') − θ(t) − turn from
+    /// t + turn / Ω(t) (one step at a constant speed).
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
+    /// let t = ramp.time_after(0.2, 30.0);
+    /// assert!((ramp.angle(t) - ramp.angle(0.2) - 30.0).abs() < 1e-9);
+    /// ```
+    pub fn time_after(&self, t: f64, turn: f64) -> f64 {
+        let target = self.angle(t) + turn;
+        let mut next = t + turn / self.speed(t);
+        for _ in 0..16 {
+            let miss = self.angle(next) - target;
+            if miss.abs() <= 1e-13 * target.abs().max(1.0) {
+                break;
+            }
+            next -= miss / self.speed(next);
+        }
+        next
+    }
+
     /// An upper bound of |Ω̇| over all time (rad/s²): the steepest table
     /// segment, or Ω̄ Σ a_k ω_k for a drift.
     pub fn max_acceleration(&self) -> f64 {
