@@ -239,7 +239,6 @@ fn bad_speed_profiles_are_refused_and_write_nothing() {
             "kind = \"ramp\"\nfrom_rpm = {from:?}\nto_rpm = {to:?}\nstart_s = {start:?}\nend_s = {end:?}"
         ))
     };
-    let background = BACKGROUND.replace("RMS", "5.0").replace("TOP", "9000.0");
     for (name, edits, expect) in [
         (
             "profile_times",
@@ -290,14 +289,6 @@ fn bad_speed_profiles_are_refused_and_write_nothing() {
                 ),
             ],
             "field `operating.speed_rpm` = (missing)",
-        ),
-        (
-            "profile_background",
-            vec![
-                ("ratio = 1.6", ramp(2000.0, 3000.0, 0.0, 1.0)),
-                ("[rub]", background.clone()),
-            ],
-            "field `background` = present: allowed: none under a changing operating.profile",
         ),
         (
             "profile_tolerance",

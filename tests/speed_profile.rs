@@ -20,6 +20,11 @@ fn default_model() -> Model {
 /// A repository scenario with `settle` and `duration` (s) replaced and
 /// `profile` (TOML lines of `[operating.profile]`, or "") added.
 fn scenario(file: &str, settle: f64, duration: f64, profile: &str) -> Scenario {
+    checked(&scenario_text(file, settle, duration, profile))
+}
+
+/// The text of [`scenario`]'s scenario.
+fn scenario_text(file: &str, settle: f64, duration: f64, profile: &str) -> String {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(root.join("scenarios").join(file)).unwrap();
     let mut text: String = text
@@ -36,7 +41,12 @@ fn scenario(file: &str, settle: f64, duration: f64, profile: &str) -> Scenario {
         let end = at + text[at..].find('\n').unwrap();
         text.insert_str(end, &format!("\n[operating.profile]\n{profile}"));
     }
-    let file: ScenarioFile = toml::from_str(&text).unwrap_or_else(|e| panic!("{e}"));
+    text
+}
+
+/// A scenario text, checked with the built-in model.
+fn checked(text: &str) -> Scenario {
+    let file: ScenarioFile = toml::from_str(text).unwrap_or_else(|e| panic!("{e}"));
     let name = file_name(&file.name);
     Scenario::check(file, default_model(), Path::new(&name)).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -73,6 +83,33 @@ fn a_constant_profile_through_the_propagator_equals_the_closed_form() {
         println!("{file}: largest relative difference {diff:.3e}");
         assert!(diff < 1e-9, "{file}: {diff:.3e}");
     }
+}
+
+/// The engine background and the transient forces under a speed profile:
+/// their forces follow the profile, their response is the periodic one at
+/// the run's mean speed. Through a one-point table (the propagator path)
+/// they reproduce the closed form at that speed.
+#[test]
+fn background_and_transients_through_the_propagator_equal_the_closed_form() {
+    let constant = "kind = \"table\"\npoints = [[0.0, 2400.0]]";
+    let forces = "\n[[background]]\nname = \"casing\"\nnode = 44\nrms = 5.0\nseed = 1\n\
+        shape_db = [[50.0, 0.0], [9000.0, -10.0]]\n\
+        \n[[bearing_defects]]\nbearing = \"bearing1\"\nrace = \"inner\"\nelements = 9\n\
+        element_diameter = 0.008\npitch_diameter = 0.04\nimpulse_n = 50.0\n\
+        impulse_duration_s = 1.0e-4\nslip = 0.01\nseed = 3\n\
+        \n[[unbalance_steps]]\ndisk = \"disk4\"\ntime_s = 0.1\neccentricity = 2.0e-4\nrise_s = 5.0e-3\n\
+        \n[[impacts]]\nnode = 44\ntime_s = 0.15\npeak_n = 200.0\nduration_s = 2.0e-4\n";
+    let file = "paper_fig09_healthy_k1.6.toml";
+    let with = |profile: &str| {
+        let mut s = scenario_text(file, 0.0, 0.25, profile);
+        s.push_str(forces);
+        checked(&s)
+    };
+    let today = simulate(&with("")).unwrap();
+    let profiled = simulate(&with(constant)).unwrap();
+    let diff = relative_difference(&profiled, &today);
+    println!("background and transients: largest relative difference {diff:.3e}");
+    assert!(diff < 1e-9, "{diff:.3e}");
 }
 
 /// A plain modal Newmark integration (β = ¼, γ = ½) of the linear response

@@ -173,7 +173,7 @@ pub fn response(
         }
     }
     if !(s.background.is_empty() && s.transients.is_empty()) {
-        let spectral = spectral_response(s, reduced, grid, outputs)?;
+        let spectral = spectral_response(s, reduced, grid, outputs, s.spin)?;
         for (out, b) in series.iter_mut().zip(spectral) {
             out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
         }
@@ -213,14 +213,16 @@ fn smooth_length(n: usize) -> usize {
 /// transformed) on a periodic grid of a smooth length ≥ `grid.len` at
 /// `grid.dt` (its sample 0 at grid sample 0), so it is their exact periodic
 /// steady state, bin by bin Y(f_k) = Σ_j H_j(f_k) X_j,k with H from the
-/// complex modes. Transients are kept up to the output Nyquist frequency
-/// (the recording holds nothing above it); a transient's response that
-/// runs past the end of the grid wraps to its start, inside the settling.
-fn spectral_response(
+/// complex modes at inner speed `spin` (rad/s) and the scenario's κ.
+/// Transients are kept up to the output Nyquist frequency (the recording
+/// holds nothing above it); a transient's response that runs past the end
+/// of the grid wraps to its start, inside the settling.
+pub(crate) fn spectral_response(
     s: &Scenario,
     reduced: &ReducedSystem,
     grid: Grid,
     outputs: &[Output],
+    spin: f64,
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let len = smooth_length(grid.len);
     let mut bins = ForceSpectra::band(&s.background, len, grid.dt);
@@ -231,11 +233,11 @@ fn spectral_response(
     let mut spectra = ForceSpectra::new(len, grid.dt, bins);
     spectra.add_background(&s.background);
     for t in &s.transients {
-        for (dof, series) in t.forces(s.spin, grid.first_time, grid.dt, len) {
+        for (dof, series) in t.forces(&s.speeds().inner, grid.first_time, grid.dt, len) {
             spectra.add_series(dof, &series);
         }
     }
-    let modes = ComplexModes::new(reduced, s.spin, s.ratio)
+    let modes = ComplexModes::new(reduced, spin, s.ratio)
         .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
     let phi = reduced.basis();
     let participation: Vec<Vec<Complex<f64>>> = (spectra.inputs.iter())

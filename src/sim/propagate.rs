@@ -94,12 +94,13 @@ pub(crate) struct LockedForce {
 }
 
 impl LockedForce {
-    /// a(t) e^{i·order·θ1(t)} (1/s² for an unbalance, else 1).
-    fn amplitude(&self, profile: &SpeedProfile, t: f64) -> C {
-        let phase = C::from_polar(1.0, self.order * profile.angle(t));
+    /// a(t) e^{i·order·θ1(t)} (1/s² for an unbalance, else 1), from
+    /// (θ1, Ω1, Ω̇1) at t ([`SpeedProfile::state`]).
+    fn amplitude(&self, (angle, speed, acceleration): (f64, f64, f64)) -> C {
+        let phase = C::from_polar(1.0, self.order * angle);
         if self.inertial {
-            let w = self.order * profile.speed(t);
-            phase * C::new(w * w, -self.order * profile.acceleration(t))
+            let w = self.order * speed;
+            phase * C::new(w * w, -self.order * acceleration)
         } else {
             phase
         }
@@ -248,11 +249,14 @@ impl Stage {
     }
 }
 
-/// The linear response of `s` (speed-locked forces only: background and
-/// transients are refused under a changing speed on load) at `outputs` on
-/// `grid`, under the inner speed profile `s.profile`, in `segments`:
-/// one series per output (its samples `from..len`), in SI units; a
-/// non-finite sample is a blow-up (nothing is written).
+/// The linear response of `s` at `outputs` on `grid`, under the inner
+/// speed profile `s.profile`, in `segments`: one series per output (its
+/// samples `from..len`), in SI units; a non-finite sample is a blow-up
+/// (nothing is written). Speed-locked forces are propagated; the engine
+/// background (a stationary force whatever the speed) and the transient
+/// forces (their timing and rotation from the speed profile) are added as
+/// their periodic response with the modes frozen at the run's mean speed
+/// ([`background_speed`]).
 pub(crate) fn response(
     s: &Scenario,
     reduced: &ReducedSystem,
@@ -289,8 +293,10 @@ pub(crate) fn response(
                 .collect()
         })
         .collect();
-    let amplitudes =
-        |t: f64| -> Vec<C> { locked.iter().map(|l| l.amplitude(profile, t)).collect() };
+    let amplitudes = |t: f64| -> Vec<C> {
+        let state = profile.state(t);
+        locked.iter().map(|l| l.amplitude(state)).collect()
+    };
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
@@ -350,5 +356,37 @@ pub(crate) fn response(
             out[k - o.from] = y;
         }
     }
+    if !(s.background.is_empty() && s.transients.is_empty()) {
+        let spin = background_speed(profile, grid);
+        let background = super::linear::spectral_response(s, reduced, grid, outputs, spin)?;
+        for (out, b) in series.iter_mut().zip(background) {
+            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+        }
+    }
     Ok(series)
+}
+
+/// The inner speed (rad/s) at which the response to the background and
+/// transient forces is taken under a changing speed: the mean over the
+/// grid, Δθ / Δt. The forces follow the profile; their transfer to the
+/// casing depends on the speed only through the rotor's gyroscopic terms,
+/// so the frozen speed is exact at a constant speed and, for a drift of a
+/// few percent, off by what a few percent of speed moves the rotor modes
+/// (docs/simulation.md gives the measured size); a run-up's background
+/// does not follow the critical speeds.
+///
+/// ```
+/// use rubsim::sim::linear::Grid;
+/// use rubsim::sim::propagate::background_speed;
+/// use rubsim::sim::speed::SpeedProfile;
+/// let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
+/// let grid = Grid { first_time: 0.0, dt: 0.001, len: 1001 };
+/// assert!((background_speed(&ramp, grid) - 150.0).abs() < 1e-9);
+/// ```
+pub fn background_speed(profile: &SpeedProfile, grid: Grid) -> f64 {
+    let (t0, t1) = (
+        grid.first_time,
+        grid.first_time + (grid.len.max(2) - 1) as f64 * grid.dt,
+    );
+    (profile.angle(t1) - profile.angle(t0)) / (t1 - t0)
 }

@@ -600,24 +600,10 @@ fn check_speeds(c: &Checker, op: &OperatingSpec) -> Result<SpeedProfile, InputEr
     }
 }
 
-/// What a run under a changing speed needs beyond a constant one: forces
-/// the propagator can follow, and a step that resolves the acceleration
-/// (the speed may change by at most the mode tolerance per step).
+/// What a run under a changing speed needs beyond a constant one: a step
+/// that resolves the acceleration (the speed may change by at most the
+/// mode tolerance per step).
 fn check_profile_run(c: &Checker, s: &Scenario) -> Result<(), InputError> {
-    let refused = [
-        ("background", !s.background.is_empty()),
-        ("impacts", !s.file.impacts.is_empty()),
-        ("unbalance_steps", !s.file.unbalance_steps.is_empty()),
-        ("bearing_defects", !s.file.bearing_defects.is_empty()),
-    ];
-    if let Some((field, _)) = refused.iter().find(|(_, present)| *present) {
-        return Err(c.fail(
-            field,
-            "present",
-            "none under a changing operating.profile (random and transient forces are \
-             simulated at a constant speed only; use a constant speed_rpm)",
-        ));
-    }
     let plan = super::StepPlan::for_scenario(s, 0.0);
     let end = plan.start + plan.steps as f64 * plan.time_step;
     let speeds = s.speeds();

@@ -13,6 +13,7 @@ use rand::rngs::StdRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
+use super::speed::SpeedProfile;
 use crate::input::{Checker, InputError};
 use crate::model::{DOF_PER_NODE, Model, Spool};
 
@@ -209,10 +210,12 @@ fn half_sine(tau: f64, duration: f64) -> f64 {
 
 impl Transient {
     /// The force history on each DOF it loads: (global DOF, samples at
-    /// `first_time + k dt`, k < `len`) (N), at inner speed Ω1 (rad/s).
+    /// `first_time + k dt`, k < `len`) (N), under the inner speed Ω1(t)
+    /// of `inner` (rad/s): a rotating force turns with its spool's angle,
+    /// a bearing defect's impulses come at equal steps of its shaft angle.
     pub fn forces(
         &self,
-        spin: f64,
+        inner: &SpeedProfile,
         first_time: f64,
         dt: f64,
         len: usize,
@@ -248,11 +251,18 @@ impl Transient {
                 start,
                 rise,
             } => {
-                let w = speed_factor * spin;
+                let spool = inner.scaled(speed_factor);
                 pair(node, &|t| {
                     let on = ((t - start) / rise).clamp(0.0, 1.0);
-                    let f = moment * w * w * 0.5 * (1.0 - (PI * on).cos());
-                    [f * (w * t + phase).cos(), f * (w * t + phase).sin()]
+                    let (w, a) = (spool.speed(t), spool.acceleration(t));
+                    // m e (Ω² radial + Ω̇ tangential), switched on.
+                    let scale = moment * 0.5 * (1.0 - (PI * on).cos());
+                    let (radial, tangential) = (scale * w * w, scale * a);
+                    let (sin, cos) = (spool.angle(t) + phase).sin_cos();
+                    [
+                        radial * cos - tangential * sin,
+                        radial * sin + tangential * cos,
+                    ]
                 })
             }
             Transient::BearingDefect {
@@ -269,20 +279,21 @@ impl Transient {
                 slip,
                 seed,
             } => {
-                let shaft = speed_factor * spin;
-                let period = TAU / (order * shaft);
+                let shaft = inner.scaled(speed_factor);
+                // Shaft angle between impulses (rad): one defect period.
+                let spacing = TAU / order;
                 let mut rng = StdRng::seed_from_u64(seed);
                 let (t_end, mut t) = (time(len), first_time);
                 let mut impulses = Vec::new();
                 while t < t_end {
                     let angle = match race {
                         Race::Outer => defect_angle,
-                        Race::Inner => defect_angle + shaft * t,
+                        Race::Inner => defect_angle + shaft.angle(t),
                     };
                     let size = peak * load_factor(angle - load_angle, load_zone);
                     impulses.push((t, size, angle));
                     let jitter: f64 = StandardNormal.sample(&mut rng);
-                    t += period * (1.0 + slip * jitter).max(0.1);
+                    t = shaft.time_after(t, spacing * (1.0 + slip * jitter).max(0.1));
                 }
                 let mut x = vec![[0.0; 2]; len];
                 for (t0, size, angle) in impulses {
@@ -504,5 +515,45 @@ mod tests {
         assert_eq!(load_factor(0.0, 0.5), 1.0);
         assert_eq!(load_factor(PI / 2.0 + 1e-9, 0.5), 0.0);
         assert!((load_factor(PI / 3.0, 0.5) - 0.5_f64.powf(1.5)).abs() < 1e-12);
+    }
+
+    /// Under a run-up (100 → 200 rad/s in 1 s) an outer-race defect of
+    /// order 3.6 strikes at every 1/3.6 of a shaft turn: impulse k starts
+    /// where θ(t) = 2πk / 3.6, found as its first non-zero sample (within
+    /// one 10 µs step), and there are ⌈3.6 θ(1 s) / 2π⌉ of them (86).
+    #[test]
+    fn bearing_impulses_follow_the_shaft_angle_under_a_ramp() {
+        let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
+        let order = 3.6;
+        let defect = Transient::BearingDefect {
+            rotor_node: 0,
+            casing_node: 1,
+            speed_factor: 1.0,
+            race: Race::Outer,
+            order,
+            peak: 1.0,
+            duration: 5e-5,
+            defect_angle: 0.0,
+            load_angle: 0.0,
+            load_zone: 0.5,
+            slip: 0.0,
+            seed: 1,
+        };
+        let dt = 1e-5;
+        let forces = defect.forces(&ramp, 0.0, dt, 100_000);
+        let x = &forces[0].1;
+        let starts: Vec<f64> = (0..x.len())
+            .filter(|&k| x[k] > 0.0 && (k == 0 || x[k - 1] == 0.0))
+            .map(|k| k as f64 * dt)
+            .collect();
+        let expected = (order * ramp.angle(1.0) / TAU).ceil() as usize;
+        assert_eq!(starts.len(), expected);
+        for (k, t) in starts.iter().enumerate().skip(1) {
+            let due = ramp.time_after(0.0, TAU * k as f64 / order);
+            assert!(
+                *t >= due && *t - due <= dt * (1.0 + 1e-9),
+                "impulse {k}: {t} vs {due}"
+            );
+        }
     }
 }
