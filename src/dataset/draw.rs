@@ -11,11 +11,14 @@
 
 use std::collections::BTreeMap;
 
+use rand::RngExt;
 use rand::rngs::StdRng;
 
 use super::confusers::Confuser;
 use super::engine;
-use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation, RubDraw, SensorPlacement};
+use super::scenario::{
+    CHAIN_RATE_FACTOR, DatasetScenario, OperatingDraw, Orientation, RubDraw, SensorPlacement,
+};
 use super::seeds::{Stream, rng, seed};
 use crate::input::InputError;
 use crate::sim::Scenario;
@@ -23,6 +26,7 @@ use crate::sim::scenario::{
     DentSpec, Direction, IntegrationSpec, OperatingSpec, ProbeSpec, Quantity, RubSpec,
     ScenarioFile, UnbalanceSpec,
 };
+use crate::sim::speed::ProfileSpec;
 
 /// Health class of a recording.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,6 +91,30 @@ pub struct Draw {
 /// parameter keys, so their number and names never tell the class.
 pub const NOT_APPLICABLE: &str = "none";
 
+/// A recording's speed drift, from its operating stream: `None` (and no
+/// parameter) when the scenario holds the speed constant, `None` for a
+/// drawn 0 %, else a drift profile with its own seed.
+fn drift(
+    o: &OperatingDraw,
+    op: &mut StdRng,
+    put: &mut impl FnMut(&str, f64) -> f64,
+) -> Option<ProfileSpec> {
+    if !o.drifts() {
+        return None;
+    }
+    let percent = put("operating.drift_percent", o.drift_percent.draw(op));
+    let bandwidth_hz = put(
+        "operating.drift_bandwidth_hz",
+        o.drift_bandwidth_hz.draw(op),
+    );
+    let seed: u64 = op.random();
+    (percent > 0.0).then_some(ProfileSpec::Drift {
+        percent,
+        bandwidth_hz,
+        seed,
+    })
+}
+
 /// Draws recording `index` of a dataset scenario (its first fault draw).
 pub fn draw(d: &DatasetScenario, index: u64) -> Result<Draw, InputError> {
     draw_attempt(d, index, 0)
@@ -133,6 +161,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         "operating.ratio",
         build_ratio * (1.0 + f.operating.ratio_variation.draw(&mut op)),
     );
+    let profile = drift(&f.operating, &mut op, &mut put);
     let chains = (f.sensors.iter().enumerate())
         .map(|(k, s)| sensor_chain(f.seed, build, k as u64, s, &mut params))
         .collect();
@@ -167,7 +196,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         operating: OperatingSpec {
             speed_rpm: Some(speed_rpm),
             ratio,
-            profile: None,
+            profile,
         },
         unbalance,
         tones,

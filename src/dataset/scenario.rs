@@ -152,10 +152,31 @@ pub struct OperatingDraw {
     /// recording. Default 0.
     #[serde(default = "zero")]
     pub ratio_variation: Param,
+    /// RMS of the slow speed drift within a recording (percent of its
+    /// speed, 0 to 10), drawn per recording: both spools follow a
+    /// `drift` profile (`[operating.profile]` of a simulation scenario) at
+    /// the recording's κ. Default 0: a constant speed.
+    #[serde(default = "zero")]
+    pub drift_percent: Param,
+    /// Highest frequency of that drift (Hz, > 0), drawn per recording.
+    /// Default 0.5 Hz.
+    #[serde(default = "default_drift_bandwidth")]
+    pub drift_bandwidth_hz: Param,
+}
+
+impl OperatingDraw {
+    /// Whether recordings may drift (a drift percent other than a fixed 0).
+    pub fn drifts(&self) -> bool {
+        self.drift_percent != Param::Fixed(0.0)
+    }
 }
 
 fn zero() -> Param {
     Param::Fixed(0.0)
+}
+
+fn default_drift_bandwidth() -> Param {
+    Param::Fixed(0.5)
 }
 
 /// An unbalance.
@@ -392,6 +413,20 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
     ] {
         p.check(&c, name, -0.5, 0.5, "a relative offset from -0.5 to 0.5")?;
     }
+    f.operating.drift_percent.check(
+        &c,
+        "operating.drift_percent",
+        0.0,
+        10.0,
+        "0 to 10 (percent of the speed)",
+    )?;
+    f.operating.drift_bandwidth_hz.check(
+        &c,
+        "operating.drift_bandwidth_hz",
+        1e-3,
+        100.0,
+        "1e-3 to 100 (Hz)",
+    )?;
     c.within(
         "max_clipped_fraction",
         f.max_clipped_fraction,

@@ -1,0 +1,92 @@
+//! Per-recording speed drift of a dataset scenario
+//! (`operating.drift_percent`, `drift_bandwidth_hz`): drawn per recording
+//! with its own seed, followed by the simulation, the speed channels and
+//! the tach; a scenario without it keeps a constant speed and no drift
+//! parameters.
+
+mod dataset_support;
+
+use std::f64::consts::TAU;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use dataset_support::scratch_dir;
+use rubsim::dataset::{DatasetScenario, draw, record};
+use rubsim::units::rpm_from_rad_per_s;
+
+fn default_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/default.toml")
+}
+
+/// `scenarios/default.toml` with a drift of 0.2–0.8 % RMS up to 0.5–2 Hz.
+fn drifting(dir: &Path) -> PathBuf {
+    let text = fs::read_to_string(default_path()).unwrap();
+    let anchor = "ratio_variation = { uniform = [-0.01, 0.01] }";
+    assert!(text.contains(anchor), "the default changed");
+    let text = text.replacen(
+        anchor,
+        &format!(
+            "{anchor}\ndrift_percent = {{ uniform = [0.2, 0.8] }}\n\
+             drift_bandwidth_hz = {{ uniform = [0.5, 2.0] }}"
+        ),
+        1,
+    );
+    let path = dir.join("drifting.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_constant_speed_scenario_draws_no_drift() {
+    let d = DatasetScenario::load(&default_path()).unwrap();
+    let dr = draw(&d, 0).unwrap();
+    assert!(dr.scenario.profile.is_none());
+    assert!(!dr.parameters.keys().any(|k| k.contains("drift")));
+}
+
+/// Recording 0 of the drifting scenario: its drawn drift lies in the
+/// configured ranges, every `/speed/lp` sample is the profile's Ω1 at its
+/// time (to rounding: 1e-9 relative), the speed moves by more than a
+/// tenth of the drawn RMS over the 2 s, and the inner tach counts the
+/// integrated revolutions ±1.
+#[test]
+fn a_drifting_recording_follows_its_drawn_profile() {
+    let dir = scratch_dir("dataset_drift");
+    let d = DatasetScenario::load(&drifting(&dir)).unwrap();
+    let dr = draw(&d, 0).unwrap();
+    let value = |k: &str| -> f64 { dr.parameters[k].parse().unwrap() };
+    let percent = value("operating.drift_percent");
+    let bandwidth = value("operating.drift_bandwidth_hz");
+    assert!((0.2..=0.8).contains(&percent), "{percent}");
+    assert!((0.5..=2.0).contains(&bandwidth), "{bandwidth}");
+    let profile = dr.scenario.speeds().inner;
+    assert!(!profile.is_constant());
+
+    let rec = record(&d, 0).unwrap();
+    let lp = rec.speeds.iter().find(|s| s.spool == "lp").unwrap();
+    for (k, rpm) in lp.rpm.iter().enumerate() {
+        let expected = rpm_from_rad_per_s(profile.speed(k as f64 / lp.sample_rate_hz));
+        assert!(
+            (rpm - expected).abs() <= 1e-9 * expected,
+            "sample {k}: {rpm} vs {expected}"
+        );
+    }
+    let (lo, hi) = (lp.rpm.iter()).fold((f64::INFINITY, 0.0_f64), |(lo, hi), &r| {
+        (lo.min(r), hi.max(r))
+    });
+    let mean = lp.rpm.iter().sum::<f64>() / lp.rpm.len() as f64;
+    println!(
+        "drift {percent:.3} % to {bandwidth:.2} Hz: speed range {:.3} % of the mean",
+        100.0 * (hi - lo) / mean
+    );
+    assert!((hi - lo) / mean > 0.1 * percent / 100.0);
+
+    let duration = d.file.integration.duration;
+    let tach = rec.tach.iter().find(|t| t.spool == "lp").unwrap();
+    let turns = (profile.angle(duration) - profile.angle(0.0)) / TAU;
+    println!(
+        "{} inner pulses, {turns:.2} revolutions",
+        tach.pulse_times_s.len()
+    );
+    assert!((tach.pulse_times_s.len() as f64 - turns).abs() <= 1.0 + 1e-9);
+}
