@@ -156,18 +156,23 @@ pub struct OperatingDraw {
     /// speed, 0 to 10), drawn per recording: both spools follow a
     /// `drift` profile (`[operating.profile]` of a simulation scenario) at
     /// the recording's κ. Default 0: a constant speed.
-    #[serde(default = "zero")]
+    /// (Left out of the scenario's identity hash when at its default, so
+    /// the datasets of scenarios without drift keep theirs.)
+    #[serde(default = "zero", skip_serializing_if = "is_zero")]
     pub drift_percent: Param,
     /// Highest frequency of that drift (Hz, > 0), drawn per recording.
     /// Default 0.5 Hz.
-    #[serde(default = "default_drift_bandwidth")]
+    #[serde(
+        default = "default_drift_bandwidth",
+        skip_serializing_if = "is_default_drift_bandwidth"
+    )]
     pub drift_bandwidth_hz: Param,
 }
 
 impl OperatingDraw {
     /// Whether recordings may drift (a drift percent other than a fixed 0).
     pub fn drifts(&self) -> bool {
-        self.drift_percent != Param::Fixed(0.0)
+        !is_zero(&self.drift_percent)
     }
 }
 
@@ -177,6 +182,14 @@ fn zero() -> Param {
 
 fn default_drift_bandwidth() -> Param {
     Param::Fixed(0.5)
+}
+
+fn is_zero(p: &Param) -> bool {
+    *p == zero()
+}
+
+fn is_default_drift_bandwidth(p: &Param) -> bool {
+    *p == default_drift_bandwidth()
 }
 
 /// An unbalance.

@@ -255,10 +255,13 @@ impl Transient {
                 pair(node, &|t| {
                     let on = ((t - start) / rise).clamp(0.0, 1.0);
                     let (w, a) = (spool.speed(t), spool.acceleration(t));
-                    // m e (Ω² radial + Ω̇ tangential), switched on.
-                    let scale = moment * 0.5 * (1.0 - (PI * on).cos());
-                    let (radial, tangential) = (scale * w * w, scale * a);
-                    let (sin, cos) = (spool.angle(t) + phase).sin_cos();
+                    // m e (Ω² radial + Ω̇ tangential), switched on; at a
+                    // constant speed the tangential part is an exact 0.
+                    let switch = 1.0 - (PI * on).cos();
+                    let radial = moment * w * w * 0.5 * switch;
+                    let tangential = moment * a * 0.5 * switch;
+                    let angle = spool.angle(t) + phase;
+                    let (cos, sin) = (angle.cos(), angle.sin());
                     [
                         radial * cos - tangential * sin,
                         radial * sin + tangential * cos,
@@ -293,7 +296,13 @@ impl Transient {
                     let size = peak * load_factor(angle - load_angle, load_zone);
                     impulses.push((t, size, angle));
                     let jitter: f64 = StandardNormal.sample(&mut rng);
-                    t = shaft.time_after(t, spacing * (1.0 + slip * jitter).max(0.1));
+                    let share = (1.0 + slip * jitter).max(0.1);
+                    t = match shaft {
+                        // A constant speed keeps its closed form: the bytes
+                        // of every constant-speed dataset.
+                        SpeedProfile::Constant(w) => t + TAU / (order * w) * share,
+                        _ => shaft.time_after(t, spacing * share),
+                    };
                 }
                 let mut x = vec![[0.0; 2]; len];
                 for (t0, size, angle) in impulses {
