@@ -216,6 +216,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             basis_cutoff_hz: None,
             max_rms_growth: g.max_rms_growth,
             speed_tolerance: None,
+            initial_state: Default::default(),
         },
         outputs: probes(d),
     };

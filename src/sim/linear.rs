@@ -13,9 +13,25 @@ use nalgebra::{Complex, DMatrix, DVector};
 use super::SimError;
 use super::background::ForceSpectra;
 use super::excitation::{ForceDirection, Phasor};
-use super::scenario::{Quantity, Scenario};
+use super::scenario::{InitialState, Quantity, Scenario};
 use crate::modal::{ComplexModes, ReducedSystem};
 use crate::model::DOF_PER_NODE;
+
+impl Output {
+    /// Its share of each complex mode of `modes`: c S⁻¹ V_top for a
+    /// displacement, c V_vel for a velocity, c V_vel λ for an acceleration
+    /// (without the direct part of a force).
+    pub(crate) fn observation(&self, modes: &ComplexModes) -> Vec<Complex<f64>> {
+        match self.quantity {
+            Quantity::Displacement => modes.observation_of(&self.row),
+            Quantity::Velocity => modes.velocity_observation_of(&self.row),
+            Quantity::Acceleration => (modes.velocity_observation_of(&self.row).iter())
+                .zip(modes.eigenvalues())
+                .map(|(v, l)| v * l)
+                .collect(),
+        }
+    }
+}
 
 /// One signal to evaluate: a row of the modal basis (physical DOF or a
 /// combination of them, e.g. rotor minus casing), its quantity, and the
@@ -159,6 +175,7 @@ pub fn response(
         .iter()
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
+    let mut steady = Vec::new();
     for p in phasors(s) {
         let q = modal_amplitude(s, reduced, &p);
         for (o, out) in outputs.iter().zip(series.iter_mut()) {
@@ -171,6 +188,10 @@ pub fn response(
                 o.from,
             );
         }
+        steady.push((p.omega, q));
+    }
+    if s.integration.initial_state == InitialState::Rest {
+        add_free_response(s, reduced, grid, outputs, &mut series, &steady)?;
     }
     if !(s.background.is_empty() && s.transients.is_empty()) {
         let spectral = spectral_response(s, reduced, grid, outputs, s.spin)?;
@@ -179,6 +200,57 @@ pub fn response(
         }
     }
     Ok(series)
+}
+
+/// Adds the free response that takes the steady orbit of the phasors
+/// (`steady`: each one's ω (rad/s) and modal amplitude q̂) back to rest at
+/// the run's start t0 = `grid.first_time` − `grid.dt`: the state there,
+/// z0 = [S q(t0), q̇(t0)] with q(t) = Re Σ q̂ e^{iωt}, decays as
+/// −V e^{Λ(t − t0)} V⁻¹ z0 in the complex modes, so the sum starts at
+/// rest and every mode rings down at its damped frequency.
+fn add_free_response(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    grid: Grid,
+    outputs: &[Output],
+    series: &mut [Vec<f64>],
+    steady: &[(f64, Vec<Complex<f64>>)],
+) -> Result<(), SimError> {
+    let t0 = grid.first_time - grid.dt;
+    let r = reduced.size();
+    let mut z = vec![0.0; 2 * r];
+    for (omega, q) in steady {
+        let turn = Complex::from_polar(1.0, omega * t0);
+        for (j, q) in q.iter().enumerate() {
+            z[j] += reduced.state_scale()[j] * (q * turn).re;
+            z[r + j] += (Complex::new(0.0, *omega) * q * turn).re;
+        }
+    }
+    let modes = ComplexModes::new(reduced, s.spin, s.ratio)
+        .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
+    let w = modes.state_inverse();
+    let eta: Vec<Complex<f64>> = (0..2 * r)
+        .map(|k| (0..2 * r).map(|i| w[(k, i)] * z[i]).sum())
+        .collect();
+    let lambda = modes.eigenvalues();
+    for (o, out) in outputs.iter().zip(series.iter_mut()) {
+        let weights: Vec<Complex<f64>> = (o.observation(&modes).iter().zip(&eta))
+            .map(|(c, e)| -c * e)
+            .collect();
+        for (block, chunk) in out.chunks_mut(REANCHOR).enumerate() {
+            // Steps from t0 to the block's first sample, exact at each block.
+            let k0 = (o.from + block * REANCHOR + 1) as f64;
+            let mut terms: Vec<Complex<f64>> = (weights.iter().zip(lambda))
+                .map(|(a, l)| a * (l * k0 * grid.dt).exp())
+                .collect();
+            let steps: Vec<Complex<f64>> = lambda.iter().map(|l| (l * grid.dt).exp()).collect();
+            for x in chunk {
+                *x += terms.iter().map(|t| t.re).sum::<f64>();
+                terms.iter_mut().zip(&steps).for_each(|(t, e)| *t *= e);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// out[k − from] += Re(c e^{iω t_k}) for k in from..len.

@@ -13,14 +13,14 @@
 //! segment's speed, G its slowly varying complex amplitude times the phase
 //! left after ν (linear across the step, so exact at constant speed). The
 //! state starts on the steady orbit at the first step's speed, so there is
-//! no start-up transient.
+//! no start-up transient, or at rest (`integration.initial_state`).
 
 use nalgebra::Complex;
 
 use super::SimError;
 use super::excitation::{ForceDirection, Phasor};
 use super::linear::{Grid, Output};
-use super::scenario::{Quantity, Scenario};
+use super::scenario::{InitialState, Quantity, Scenario};
 use super::speed::SpeedProfile;
 use crate::modal::{ComplexModes, ReducedSystem};
 use crate::model::DOF_PER_NODE;
@@ -201,16 +201,7 @@ impl Stage {
                 (nu, a, b)
             })
             .collect();
-        let observation = (outputs.iter())
-            .map(|o| match o.quantity {
-                Quantity::Displacement => modes.observation_of(&o.row),
-                Quantity::Velocity => modes.velocity_observation_of(&o.row),
-                Quantity::Acceleration => (modes.velocity_observation_of(&o.row).iter())
-                    .zip(&lambda)
-                    .map(|(v, l)| v * l)
-                    .collect(),
-            })
-            .collect();
+        let observation = outputs.iter().map(|o| o.observation(&modes)).collect();
         Ok(Stage {
             decay: lambda.iter().map(|l| (l * h).exp()).collect(),
             modes,
@@ -307,7 +298,10 @@ pub(crate) fn response(
     let nus: Vec<f64> = (locked.iter())
         .map(|l| l.order * profile.speed(start))
         .collect();
-    let mut eta = stage.steady(&forces, &g, &nus);
+    let mut eta = match s.integration.initial_state {
+        InitialState::Steady => stage.steady(&forces, &g, &nus),
+        InitialState::Rest => vec![C::new(0.0, 0.0); stage.decay.len()],
+    };
     let mut next_segment = 1;
     for k in 0..grid.len {
         if segments

@@ -188,6 +188,31 @@ pub struct IntegrationSpec {
     /// [`DEFAULT_SPEED_TOLERANCE`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_tolerance: Option<f64>,
+    /// The state at t = −settle: on the steady orbit (default) or at rest.
+    #[serde(default, skip_serializing_if = "InitialState::is_steady")]
+    pub initial_state: InitialState,
+}
+
+/// Where a run starts, at t = −settle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum InitialState {
+    /// On the steady orbit of the speed-locked forces (unbalance, tones,
+    /// bows): no start-up transient, the speed-locked lines only.
+    #[default]
+    Steady,
+    /// The structure at rest and undeformed: the free response that takes
+    /// the steady orbit back to rest is added, so every lightly damped
+    /// mode rings down at its damped natural frequency (the whirl lines of
+    /// a transient integrated from rest, as in Wang et al. 2019, Section 3).
+    /// The engine background stays its stationary steady state.
+    Rest,
+}
+
+impl InitialState {
+    fn is_steady(&self) -> bool {
+        *self == InitialState::Steady
+    }
 }
 
 /// Default of `integration.speed_tolerance` (1): docs/simulation.md has
@@ -275,6 +300,7 @@ impl Default for IntegrationSpec {
             basis_cutoff_hz: None,
             max_rms_growth: default_max_rms_growth(),
             speed_tolerance: None,
+            initial_state: InitialState::Steady,
         }
     }
 }
