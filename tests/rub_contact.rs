@@ -4,7 +4,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use rubsim::rub::{Clearance, ContactLaw, Dent, DentProfile, TipGap};
+use rubsim::rub::{Clearance, ContactLaw, DampingRate, Dent, DentProfile, TipGap};
 
 fn law() -> ContactLaw {
     ContactLaw {
@@ -12,6 +12,7 @@ fn law() -> ContactLaw {
         restitution: 0.9,
         friction: 0.3,
         min_impact_velocity: 0.01,
+        damping_rate: DampingRate::Penetration,
     }
 }
 
@@ -126,9 +127,20 @@ fn the_normal_force_is_never_negative() {
     assert_eq!(law.normal_force(-1e-4, 1.0, 1.0).0, 0.0);
 }
 
+/// For both damping rates: the penetration rate δ̇ and the disk's radial
+/// velocity (0.1 m/s here, so the rate term is live in both).
 #[test]
 fn force_derivatives_match_finite_differences() {
-    let (law, gap) = (law(), plain(1e-3));
+    for damping_rate in [DampingRate::Penetration, DampingRate::Disk] {
+        derivatives_match(ContactLaw {
+            damping_rate,
+            ..law()
+        });
+    }
+}
+
+fn derivatives_match(law: ContactLaw) {
+    let gap = plain(1e-3);
     let (theta, spin, onset): (f64, f64, Option<f64>) = (0.7, 250.0, Some(5.0));
     let disp = [1.1e-3 * theta.cos() + 1e-5, 1.1e-3 * theta.sin()];
     let vel = [0.3, -0.2];
@@ -146,12 +158,14 @@ fn force_derivatives_match_finite_differences() {
             assert!(
                 (num_d - base.d_force_d_disp[i][j]).abs()
                     < 1e-4 * base.d_force_d_disp[i][j].abs().max(1.0),
-                "∂F{i}/∂d{j}"
+                "∂F{i}/∂d{j} ({:?})",
+                law.damping_rate
             );
             assert!(
                 (num_v - base.d_force_d_vel[i][j]).abs()
                     < 1e-4 * base.d_force_d_vel[i][j].abs().max(1.0),
-                "∂F{i}/∂ḋ{j}"
+                "∂F{i}/∂ḋ{j} ({:?})",
+                law.damping_rate
             );
         }
     }

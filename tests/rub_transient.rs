@@ -140,6 +140,50 @@ fn healthy_and_rub_spectra_at_ratio_1_6() {
     }
 }
 
+/// The paper's contact damping, ṙ the disk's radial velocity
+/// (`damping_rate = "disk"`), at the κ = 1.6 rub: the response stays
+/// steady, the 240 Hz line is within 1 dB of the default (penetration-rate)
+/// damping's, and the sidebands stay on the 8 Hz grid (≥ 6 dB above the
+/// local floor) with no 4 Hz family (every 240 ± 4, 12, 20 Hz line below
+/// 6 dB above it): the state-dependent damping does not period-double the
+/// response (docs/simulation.md).
+#[test]
+fn the_papers_disk_velocity_damping_keeps_the_8_hz_grid() {
+    let path = std::env::temp_dir().join("paper_fig10_rub_k1.6_disk_rate.toml");
+    let text = std::fs::read_to_string("scenarios/paper_fig10_rub_k1.6.toml").unwrap();
+    assert!(text.contains("[rub]\n"));
+    std::fs::write(
+        &path,
+        text.replacen("[rub]\n", "[rub]\ndamping_rate = \"disk\"\n", 1),
+    )
+    .unwrap();
+    let disk = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let (d, p) = (
+        casing(&run(&disk)),
+        casing(&run(&load("paper_fig10_rub_k1.6"))),
+    );
+    let (line_d, line_p) = (db(amp(&d, 240.0)), db(amp(&p, 240.0)));
+    println!("240 Hz: {line_d:.2} dB (disk rate), {line_p:.2} dB (penetration rate)");
+    assert!((line_d - line_p).abs() < 1.0);
+    let above = |f: f64| db(amp(&d, f)) - db(floor(&d, 240.0, 20.0));
+    for k in 1..=3 {
+        let k = k as f64;
+        let (eight, four) = (
+            [above(240.0 - 8.0 * k), above(240.0 + 8.0 * k)],
+            [
+                above(240.0 - 4.0 * (2.0 * k - 1.0)),
+                above(240.0 + 4.0 * (2.0 * k - 1.0)),
+            ],
+        );
+        println!(
+            "± {} Hz: {eight:.1?} dB; ± {} Hz: {four:.1?} dB",
+            8.0 * k,
+            4.0 * (2.0 * k - 1.0)
+        );
+        assert!(eight.iter().all(|a| *a >= 6.0) && four.iter().all(|a| *a < 6.0));
+    }
+}
+
 #[test]
 fn rub_spectrum_at_ratio_1_1_shows_table_3() {
     let r = casing(&run(&load("paper_fig14_rub_k1.1")));

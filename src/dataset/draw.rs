@@ -363,6 +363,7 @@ fn draw_rub(
         restitution,
         friction,
         min_impact_velocity: 0.01,
+        damping_rate: Default::default(),
         dents,
         tip_offsets,
         closure,

@@ -48,6 +48,22 @@ impl<'a> TipGap<'a> {
     }
 }
 
+/// The rate in the contact's damping term, (1 + χ ṙ/ṙ*).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DampingRate {
+    /// The penetration rate δ̇ (default): at speed dominated by the dent
+    /// sweeping past the blade, −c'(θ) Ω1, so the damping follows the
+    /// casing's shape more than the rotor's motion.
+    #[default]
+    Penetration,
+    /// The disk's radial velocity ḋ·e_r, the paper's "velocity of the
+    /// disk" (Wang et al. 2019, eq. 3): the damping then depends on the
+    /// rotor's state alone, and may turn negative within a contact (the
+    /// disk receding), where the force is cut at 0.
+    Disk,
+}
+
 /// Material and friction constants of the blade-casing contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
@@ -57,8 +73,10 @@ pub struct ContactLaw {
     pub restitution: f64,
     /// Coulomb friction coefficient μ (dimensionless).
     pub friction: f64,
-    /// Floor of the onset penetration rate δ̇* (m/s).
+    /// Floor of the onset rate ṙ* (m/s).
     pub min_impact_velocity: f64,
+    /// Which rate ṙ the damping term reads.
+    pub damping_rate: DampingRate,
 }
 
 /// Force of one blade on the rotor, with its derivatives for Newton.
@@ -68,6 +86,9 @@ pub struct BladeForce {
     pub penetration: f64,
     /// Penetration rate δ̇ (m/s).
     pub rate: f64,
+    /// The rate ṙ the damping term read (m/s): δ̇, or the disk's radial
+    /// velocity ([`DampingRate`]); a new contact's onset rate ṙ*.
+    pub damping_rate: f64,
     /// Normal force F_N (N), ≥ 0.
     pub normal: f64,
     /// Force on the rotor (N), x and y.
@@ -128,24 +149,34 @@ impl ContactLaw {
         let radial = disp[0] * c + disp[1] * s;
         let tangential = -disp[0] * s + disp[1] * c;
         let penetration = radial - profile + gap.closing;
-        let rate = vel[0] * c + vel[1] * s + spin * tangential - slope * spin + gap.closing_rate;
+        let disk_rate = vel[0] * c + vel[1] * s;
+        let rate = disk_rate + spin * tangential - slope * spin + gap.closing_rate;
+        // The damping rate and its ∂/∂d: Ω1 e_θ for δ̇, 0 for ḋ·e_r.
+        let (damping_rate, rate_spin) = match self.damping_rate {
+            DampingRate::Penetration => (rate, spin),
+            DampingRate::Disk => (disk_rate, 0.0),
+        };
         let mut out = BladeForce {
             penetration,
             rate,
+            damping_rate,
             ..BladeForce::default()
         };
-        let (fn_, dfn_dpen, dfn_drate) =
-            self.normal_force(penetration, rate, onset_rate.unwrap_or(rate));
+        let (fn_, dfn_dpen, dfn_drate) = self.normal_force(
+            penetration,
+            damping_rate,
+            onset_rate.unwrap_or(damping_rate),
+        );
         if fn_ == 0.0 {
             return out;
         }
-        // A new contact takes its own rate as δ̇*: the ratio is 1, no rate term.
+        // A new contact takes its own rate as ṙ*: the ratio is 1, no rate term.
         let dfn_drate = if onset_rate.is_some() { dfn_drate } else { 0.0 };
         let dir = [-(c - self.friction * s), -(s + self.friction * c)];
-        // ∂δ/∂d = e_r; ∂δ̇/∂d = Ω1 e_θ; ∂δ̇/∂ḋ = e_r.
+        // ∂δ/∂d = e_r; ∂ṙ/∂d = Ω1 e_θ (δ̇) or 0 (ḋ·e_r); ∂ṙ/∂ḋ = e_r.
         let d_fn_d_disp = [
-            dfn_dpen * c - dfn_drate * spin * s,
-            dfn_dpen * s + dfn_drate * spin * c,
+            dfn_dpen * c - dfn_drate * rate_spin * s,
+            dfn_dpen * s + dfn_drate * rate_spin * c,
         ];
         let d_fn_d_vel = [dfn_drate * c, dfn_drate * s];
         let outer = |v: [f64; 2]| dir.map(|di| v.map(|vj| di * vj));

@@ -68,7 +68,7 @@ impl ContactTracker {
             let crossing = |prev: f64| t - dt * pen / (pen - prev);
             match (&mut b.open, pen > 0.0) {
                 (None, true) => {
-                    b.onset_rate = Some(b.staged.rate);
+                    b.onset_rate = Some(b.staged.damping_rate);
                     let start = if b.previous_penetration.is_finite() {
                         crossing(b.previous_penetration)
                     } else {

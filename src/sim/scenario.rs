@@ -18,7 +18,7 @@ use super::transient::{
 use crate::input::{Checker, InputError, load_toml};
 use crate::limits::{MAX_BLADES, MAX_RUN_SAMPLES, MAX_STEPS};
 use crate::model::{DOF_PER_NODE, Model};
-use crate::rub::{Clearance, Closure, ContactLaw, Dent, DentProfile, TipGap};
+use crate::rub::{Clearance, Closure, ContactLaw, DampingRate, Dent, DentProfile, TipGap};
 
 /// The file as written.
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -115,6 +115,10 @@ pub struct RubSpec {
     /// Floor of the onset penetration rate (m/s); see `rub::contact`.
     #[serde(default = "default_min_impact_velocity")]
     pub min_impact_velocity: f64,
+    /// The rate in the damping term: `penetration` (default, δ̇) or
+    /// `disk` (the disk's radial velocity, as the paper's eq. 3 reads).
+    #[serde(default, skip_serializing_if = "is_penetration_rate")]
+    pub damping_rate: DampingRate,
     /// Casing dents (multi-point rub: several).
     pub dents: Vec<DentSpec>,
     /// Tip offset of blade 1, 2, … (m; positive: longer, so closer to the
@@ -130,6 +134,10 @@ pub struct RubSpec {
 
 /// 0.01 m/s: three decades below the ~40 m/s onset rate of the paper's
 /// dent at 2400 rpm, so it only acts on true grazing contacts.
+fn is_penetration_rate(r: &DampingRate) -> bool {
+    *r == DampingRate::Penetration
+}
+
 fn default_min_impact_velocity() -> f64 {
     0.01
 }
@@ -790,6 +798,7 @@ fn check_rub(c: &Checker, r: &RubSpec, model: &Model) -> Result<Rub, InputError>
             restitution: r.restitution,
             friction: r.friction,
             min_impact_velocity: r.min_impact_velocity,
+            damping_rate: r.damping_rate,
         },
     })
 }
