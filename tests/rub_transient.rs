@@ -244,6 +244,43 @@ fn amplitudes_grow_with_eccentricity_and_rubbing_stiffness() {
     assert!(rms_frictionless.windows(2).all(|w| w[1] > w[0]));
 }
 
+/// The paper's Fig. 17 sweep (μ = 0.3) with structural damping calibrated
+/// per component (`damping_scale`): doubling the inner rotor's makes the
+/// kc = 2e8 point steady and the casing RMS grow monotonically over the
+/// three kc, while the kc = 5e6 and 2e7 points move by < 1 %; tripling
+/// the casing's alone does not (the friction-driven whirl lives in the
+/// inner rotor, which carries the blades).
+#[test]
+fn doubled_inner_rotor_damping_makes_fig17_computable() {
+    let scaled = |kc: &str, component: &str, factor: f64| {
+        let mut s = load(&format!("paper_fig17_kc_{kc}"));
+        let c = (s.model.components.iter_mut())
+            .find(|c| c.name == component)
+            .unwrap();
+        c.damping_scale = factor;
+        s
+    };
+    let casing_rms = |s: &Scenario| rms(channel(&run(s), "node44_y_acceleration"));
+    let sweep: Vec<f64> = (["5e6", "2e7", "2e8"].iter())
+        .map(|kc| casing_rms(&scaled(kc, "inner_rotor", 2.0)))
+        .collect();
+    println!("inner rotor damping × 2: casing RMS for kc = 5e6, 2e7, 2e8: {sweep:?} m/s²");
+    assert!(sweep.windows(2).all(|w| w[1] > w[0]));
+    for (kc, with) in ["5e6", "2e7"].iter().zip(&sweep) {
+        let plain = casing_rms(&load(&format!("paper_fig17_kc_{kc}")));
+        assert!(
+            (with / plain - 1.0).abs() < 0.01,
+            "kc = {kc}: {with} vs {plain}"
+        );
+    }
+    let casing_only = simulate(&scaled("2e8", "casing", 3.0));
+    assert!(
+        matches!(casing_only, Err(SimError::BlowUp { .. })),
+        "casing damping × 3: {:?}",
+        casing_only.map(|r| r.events.len())
+    );
+}
+
 #[test]
 fn healthy_lines_equal_the_full_order_frequency_response() {
     // Check 5: (K − ω²M + iωC(Ω)) X = F per unbalance, full 248 DOF; the

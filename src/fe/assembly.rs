@@ -49,8 +49,9 @@ impl SystemMatrices {
                 add_element(&mut s.mass, first_dof, &me, 1.0);
                 add_element(&mut s.stiffness, first_dof, &ke, 1.0);
                 if let Some((alpha, beta)) = rayleigh {
-                    add_element(&mut s.damping, first_dof, &me, alpha);
-                    add_element(&mut s.damping, first_dof, &ke, beta);
+                    let scale = comp.damping_scale;
+                    add_element(&mut s.damping, first_dof, &me, scale * alpha);
+                    add_element(&mut s.damping, first_dof, &ke, scale * beta);
                 }
                 if let Some(spool) = comp.spool {
                     add_element(s.gyro_mut(spool), first_dof, &element.gyroscopic(), 1.0);
@@ -60,7 +61,8 @@ impl SystemMatrices {
         for rigid in model.rigid_masses() {
             add_rigid_mass(&mut s.mass, &rigid, 1.0);
             if let Some((alpha, _)) = rayleigh {
-                add_rigid_mass(&mut s.damping, &rigid, alpha);
+                let scale = model.component_of(rigid.node).damping_scale;
+                add_rigid_mass(&mut s.damping, &rigid, scale * alpha);
             }
             if let Some(spool) = model.component_of(rigid.node).spool {
                 let g = s.gyro_mut(spool);

@@ -88,10 +88,24 @@ pub struct ComponentSpec {
     /// Shear coefficient of the sections: `paper` (default) or `cowper`.
     #[serde(default)]
     pub shear_coefficient: ShearCoefficient,
+    /// Factor on the model's Rayleigh α and β for this component's beams,
+    /// disks and blades (1, ≥ 0; default 1): the casing's and each rotor's
+    /// structural damping calibrated apart (the supports keep their own
+    /// dampers).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub damping_scale: f64,
 }
 
 fn yes() -> bool {
     true
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn is_one(v: &f64) -> bool {
+    *v == 1.0
 }
 
 /// A run of identical beam elements.

@@ -42,6 +42,9 @@ pub struct Component {
     pub first_node: usize,
     /// Its elements in order; element e joins nodes first_node+e and +e+1.
     pub elements: Vec<BeamSection>,
+    /// Factor on the model's Rayleigh damping for its elements and rigid
+    /// masses (1).
+    pub damping_scale: f64,
 }
 
 impl Component {

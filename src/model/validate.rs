@@ -64,6 +64,13 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
     for (ci, comp) in spec.components.iter().enumerate() {
         let at = format!("components[{ci}]");
         c.within(
+            &format!("{at}.damping_scale"),
+            comp.damping_scale,
+            0.0,
+            100.0,
+            "0 to 100 (a factor on the model's Rayleigh damping)",
+        )?;
+        c.within(
             &format!("{at}.axial_start"),
             comp.axial_start,
             -range::AXIAL,
@@ -151,6 +158,7 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
             },
             first_node,
             elements,
+            damping_scale: comp.damping_scale,
         });
     }
     let nodes = node_z.len();
@@ -288,6 +296,16 @@ pub(super) fn check(spec: &ModelFile, path: &Path) -> Result<Model, ModelError> 
             )?;
         }
         DampingSpec::Modal { ratio } => {
+            if let Some((i, comp)) =
+                (spec.components.iter().enumerate()).find(|(_, comp)| comp.damping_scale != 1.0)
+            {
+                return Err(c.fail(
+                    &format!("components[{i}].damping_scale"),
+                    &crate::input::number(comp.damping_scale),
+                    "1 with kind = \"modal\" damping (one ratio for every mode of the whole \
+                     structure; per-component factors need kind = \"rayleigh\")",
+                ));
+            }
             c.finite("damping.ratio", ratio)?;
             if !(0.0..1.0).contains(&ratio) {
                 return Err(c.fail(
