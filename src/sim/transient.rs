@@ -255,16 +255,17 @@ impl Transient {
                 pair(node, &|t| {
                     let on = ((t - start) / rise).clamp(0.0, 1.0);
                     let (w, a) = (spool.speed(t), spool.acceleration(t));
-                    // m e (Ω² radial + Ω̇ tangential), switched on; at a
-                    // constant speed the tangential part is an exact 0.
+                    // The mass's reaction m e (Ω² e_r − Ω̇ e_θ), switched
+                    // on (the Ω̇ part trails, as for `sim::propagate`'s
+                    // unbalances); at a constant speed it is an exact 0.
                     let switch = 1.0 - (PI * on).cos();
                     let radial = moment * w * w * 0.5 * switch;
                     let tangential = moment * a * 0.5 * switch;
                     let angle = spool.angle(t) + phase;
                     let (cos, sin) = (angle.cos(), angle.sin());
                     [
-                        radial * cos - tangential * sin,
-                        radial * sin + tangential * cos,
+                        radial * cos + tangential * sin,
+                        radial * sin - tangential * cos,
                     ]
                 })
             }
@@ -524,6 +525,37 @@ mod tests {
         assert_eq!(load_factor(0.0, 0.5), 1.0);
         assert_eq!(load_factor(PI / 2.0 + 1e-9, 0.5), 0.0);
         assert!((load_factor(PI / 3.0, 0.5) - 0.5_f64.powf(1.5)).abs() < 1e-12);
+    }
+
+    /// An unbalance step on the outer spool (κ = 1.5) under a 100 → 200
+    /// rad/s ramp, fully switched on: along the mass's direction
+    /// θ2(t) + φ the force on the rotor is m e Ω2², across it m e Ω̇2
+    /// trailing (the reaction to the mass's tangential acceleration).
+    #[test]
+    fn an_unbalance_step_under_a_ramp_has_its_angular_acceleration_term() {
+        let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
+        let (moment, factor, phase) = (2e-3, 1.5, 0.4);
+        let step = Transient::UnbalanceStep {
+            node: 0,
+            moment,
+            speed_factor: factor,
+            phase,
+            start: 0.0,
+            rise: 1e-3,
+        };
+        let dt = 1e-3;
+        let forces = step.forces(&ramp, 0.0, dt, 1000);
+        let spool = ramp.scaled(factor);
+        for k in [10, 400, 900] {
+            let t = k as f64 * dt;
+            let angle = spool.angle(t) + phase;
+            let (fx, fy) = (forces[0].1[k], forces[1].1[k]);
+            let radial = fx * angle.cos() + fy * angle.sin();
+            let tangential = -fx * angle.sin() + fy * angle.cos();
+            let (w, a) = (spool.speed(t), spool.acceleration(t));
+            assert!((radial / (moment * w * w) - 1.0).abs() < 1e-12, "t = {t}");
+            assert!((tangential / (-moment * a) - 1.0).abs() < 1e-12, "t = {t}");
+        }
     }
 
     /// Under a run-up (100 → 200 rad/s in 1 s) an outer-race defect of
