@@ -11,6 +11,16 @@ fn tmp(name: &str) -> PathBuf {
     dir
 }
 
+/// `rubsim simulate`, which must succeed.
+fn simulate_ok(scenario: &Path, out: &Path) {
+    let run = simulate(scenario, out);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+}
+
 fn simulate(scenario: &Path, out: &Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_rubsim"))
         .args([
@@ -36,12 +46,7 @@ fn simulate_writes_plots_and_a_peak_table() {
     let dir = tmp("ok");
     let scenario = variant(&dir, |t| t.replace("duration = 4.0", "duration = 1.0"));
     let out = dir.join("out");
-    let run = simulate(&scenario, &out);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    simulate_ok(&scenario, &out);
     for f in ["summary.json", "spectrum.png", "waveform.png", "orbit.png"] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
@@ -93,12 +98,7 @@ fn a_run_up_writes_its_waterfall() {
     let scenario = dir.join("runup.toml");
     std::fs::write(&scenario, text).unwrap();
     let out = dir.join("out");
-    let run = simulate(&scenario, &out);
-    assert!(
-        run.status.success(),
-        "{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    simulate_ok(&scenario, &out);
     let png = std::fs::read(out.join("waterfall.png")).unwrap();
     assert!(
         png.starts_with(b"\x89PNG") && png.len() > 50_000,

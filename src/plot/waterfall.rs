@@ -313,33 +313,21 @@ impl WaterfallFigure {
         let f_max = (s.amplitudes[0].len() - 1) as f64 * s.resolution_hz;
         let khz = f_max >= 2000.0;
         let scale = if khz { 1e-3 } else { 1.0 };
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!("short-time spectra; {}", self.reference(map)),
-                ("sans-serif", 20),
-            )
-            .margin(12)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..f_max, times.0..times.1)
-            .map_err(drawing)?;
-        let time_span = times.1 - times.0;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc(if khz {
-                "frequency (kHz)"
-            } else {
-                "frequency (Hz)"
-            })
-            .y_desc("time (s)")
-            .axis_desc_style(("sans-serif", 18))
-            .label_style(("sans-serif", 15))
-            .x_label_formatter(&|f| tick(f * scale, f_max * scale))
-            .y_label_formatter(&|t| tick(*t, time_span))
-            .draw()
-            .map_err(drawing)?;
-        draw_cells(&mut chart, map)?;
+        let mut chart = map_panel(
+            area,
+            format!("short-time spectra; {}", self.reference(map)),
+            (
+                f_max,
+                if khz {
+                    "frequency (kHz)"
+                } else {
+                    "frequency (Hz)"
+                },
+                &|f| tick(f * scale, f_max * scale),
+            ),
+            times,
+            map,
+        )?;
         let spool_lines = |speeds: &[f64]| -> Vec<Vec<(f64, f64)>> {
             SPOOL_ORDERS
                 .iter()
@@ -445,34 +433,22 @@ impl WaterfallFigure {
     ) -> anyhow::Result<()> {
         let o = &self.orders;
         let top = (o.amplitudes[0].len() - 1) as f64 * o.resolution_orders;
-        let mut chart = ChartBuilder::on(area)
-            .caption(
-                format!(
-                    "order-tracked (resampled to the inner-spool angle): {} revolutions per slice, Δorder = 1/{}; {}",
-                    o.slice_revolutions,
-                    o.slice_revolutions,
-                    self.reference(map)
-                ),
-                ("sans-serif", 20),
-            )
-            .margin(12)
-            .x_label_area_size(50)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..top, times.0..times.1)
-            .map_err(drawing)?;
-        let time_span = times.1 - times.0;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("order of the inner spool (cycles per revolution)")
-            .y_desc("time (s)")
-            .axis_desc_style(("sans-serif", 18))
-            .label_style(("sans-serif", 15))
-            .x_label_formatter(&|v| tick(*v, top))
-            .y_label_formatter(&|t| tick(*t, time_span))
-            .draw()
-            .map_err(drawing)?;
-        draw_cells(&mut chart, map)?;
+        let mut chart = map_panel(
+            area,
+            format!(
+                "order-tracked (resampled to the inner-spool angle): {} revolutions per slice, Δorder = 1/{}; {}",
+                o.slice_revolutions,
+                o.slice_revolutions,
+                self.reference(map)
+            ),
+            (
+                top,
+                "order of the inner spool (cycles per revolution)",
+                &|v| tick(v, top),
+            ),
+            times,
+            map,
+        )?;
         let vertical = |k: f64| vec![(k, times.0), (k, times.1)];
         let mut lines = vec![LineFamily {
             label: "1×, 2×, 3× inner spool".to_owned(),
@@ -510,6 +486,40 @@ impl WaterfallFigure {
 
 /// The map's cells as filled rectangles, coloured by dB below its
 /// strongest cell.
+/// A map panel: `caption` above, x from 0 to `x.0` described by `x.1`
+/// with tick labels `x.2`, time (s) over `times` up the y axis, the cells
+/// of `map` drawn; the lines go on top.
+fn map_panel<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: String,
+    x: (f64, &str, &dyn Fn(f64) -> String),
+    times: (f64, f64),
+    map: &Map,
+) -> anyhow::Result<Chart<'a, DB>> {
+    let (x_top, x_desc, x_tick) = x;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..x_top, times.0..times.1)
+        .map_err(drawing)?;
+    let time_span = times.1 - times.0;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_desc)
+        .y_desc("time (s)")
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 15))
+        .x_label_formatter(&|v| x_tick(*v))
+        .y_label_formatter(&|t| tick(*t, time_span))
+        .draw()
+        .map_err(drawing)?;
+    draw_cells(&mut chart, map)?;
+    Ok(chart)
+}
+
 fn draw_cells<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     map: &Map,
