@@ -35,6 +35,10 @@ enum Which {
     /// `rubsim features` on 2 s, 25.6 kHz, 4-channel recordings of the
     /// default dataset scenario: read MCAP + extract, recordings/s.
     Features,
+    /// Cost curve of the κ = 1.6 rub case: `simulate` wall time against
+    /// the recorded duration (1–16 s) and against mesh refinement (×1, ×2,
+    /// ×4 elements at 2 s).
+    Cost,
 }
 
 pub fn run(a: Args) -> anyhow::Result<()> {
@@ -45,6 +49,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         Which::Modal => modal(a.repeats),
         Which::Transient => transient(a.repeats),
         Which::Features => features(a.repeats),
+        Which::Cost => cost(a.repeats),
     }
 }
 
@@ -180,6 +185,55 @@ fn transient(repeats: usize) -> anyhow::Result<()> {
         text,
         "wall time of `simulate` (model to resampled 2 s recording, one thread): {wall:.3} s (median of {few})"
     )?;
+    emit(&text)
+}
+
+/// `simulate` of the built-in κ = 1.6 rub case (its 1 s settling kept)
+/// for recordings of 1–16 s, then at 2 s on meshes refined ×1, ×2, ×4:
+/// median wall time and its share per recorded second, which stays flat
+/// where the cost grows linearly.
+fn cost(repeats: usize) -> anyhow::Result<()> {
+    let path = std::path::Path::new("scenarios/paper_fig10_rub_k1.6.toml");
+    let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
+    let file: crate::sim::scenario::ScenarioFile = crate::input::parse_toml(FIG10, path)?;
+    // The case on a refined mesh: its one node reference (the rub's casing
+    // node, 1-based; the probes follow the rub) moved with the mesh.
+    let on_mesh = |refinement: usize| -> anyhow::Result<Scenario> {
+        let mut f = file.clone();
+        if let Some(rub) = f.rub.as_mut() {
+            rub.casing_node = model.refined_node(rub.casing_node - 1, refinement) + 1;
+        }
+        Ok(Scenario::check(f, model.refined(refinement), path)?)
+    };
+    let base = on_mesh(1)?;
+    let runs = repeats.min(5);
+    let mut text = String::new();
+    writeln!(
+        text,
+        "scenario {}: {} s settling, output {} Hz; median of {runs} runs, one thread",
+        base.name, base.integration.settle, base.integration.output_rate_hz
+    )?;
+    writeln!(
+        text,
+        "| recorded | mesh | DOF | basis | wall | per recorded second |"
+    )?;
+    writeln!(text, "| ---: | ---: | ---: | ---: | ---: | ---: |")?;
+    let cases =
+        ([1.0, 2.0, 4.0, 8.0, 16.0].map(|d| (d, 1)).into_iter()).chain([(2.0, 2), (2.0, 4)]);
+    for (duration, refinement) in cases {
+        let mut s = on_mesh(refinement)?;
+        s.integration.duration = duration;
+        let basis = default_basis(&s)?.size();
+        let t = median_seconds(runs, || {
+            simulate(&s).expect("the benchmark scenario runs");
+        });
+        writeln!(
+            text,
+            "| {duration} s | × {refinement} | {} | {basis} | {t:.3} s | {:.3} s |",
+            s.model.dof_count(),
+            t / duration
+        )?;
+    }
     emit(&text)
 }
 

@@ -199,6 +199,19 @@ impl Model {
     pub fn refined(&self, factor: usize) -> Model {
         refine::refine(self, factor)
     }
+
+    /// Where node `node` (0-based) of this model is in [`Self::refined`]
+    /// by `factor`: the same position along its component.
+    ///
+    /// ```
+    /// let m = rubsim::model::Model::from_toml(
+    ///     rubsim::cli::DEFAULT_MODEL, std::path::Path::new("drbc.toml")).unwrap();
+    /// let (node, fine) = (43, m.refined(2));
+    /// assert_eq!(fine.node_z[m.refined_node(node, 2)], m.node_z[node]);
+    /// ```
+    pub fn refined_node(&self, node: usize, factor: usize) -> usize {
+        refine::node_map(self, factor)[node]
+    }
 }
 
 impl BladeRow {
