@@ -135,10 +135,22 @@ fn modal(repeats: usize) -> anyhow::Result<()> {
     emit(&text)
 }
 
-fn transient(repeats: usize) -> anyhow::Result<()> {
+/// The built-in κ = 1.6 rub case on the default model with every beam
+/// element split into `refinement` (1: as built): its one node reference,
+/// the rub's casing node (1-based; the probes follow the rub), moved with
+/// the mesh.
+fn fig10(refinement: usize) -> anyhow::Result<Scenario> {
     let path = std::path::Path::new("scenarios/paper_fig10_rub_k1.6.toml");
     let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
-    let mut scenario = Scenario::check(crate::input::parse_toml(FIG10, path)?, model, path)?;
+    let mut file: crate::sim::scenario::ScenarioFile = crate::input::parse_toml(FIG10, path)?;
+    if let Some(rub) = file.rub.as_mut() {
+        rub.casing_node = model.refined_node(rub.casing_node - 1, refinement) + 1;
+    }
+    Ok(Scenario::check(file, model.refined(refinement), path)?)
+}
+
+fn transient(repeats: usize) -> anyhow::Result<()> {
+    let mut scenario = fig10(1)?;
     scenario.integration.duration = 2.0;
     let system = SystemMatrices::assemble(&scenario.model);
     let mut text = String::new();
@@ -193,19 +205,7 @@ fn transient(repeats: usize) -> anyhow::Result<()> {
 /// median wall time and its share per recorded second, which stays flat
 /// where the cost grows linearly.
 fn cost(repeats: usize) -> anyhow::Result<()> {
-    let path = std::path::Path::new("scenarios/paper_fig10_rub_k1.6.toml");
-    let model = Model::from_toml(DEFAULT_MODEL, std::path::Path::new("drbc.toml"))?;
-    let file: crate::sim::scenario::ScenarioFile = crate::input::parse_toml(FIG10, path)?;
-    // The case on a refined mesh: its one node reference (the rub's casing
-    // node, 1-based; the probes follow the rub) moved with the mesh.
-    let on_mesh = |refinement: usize| -> anyhow::Result<Scenario> {
-        let mut f = file.clone();
-        if let Some(rub) = f.rub.as_mut() {
-            rub.casing_node = model.refined_node(rub.casing_node - 1, refinement) + 1;
-        }
-        Ok(Scenario::check(f, model.refined(refinement), path)?)
-    };
-    let base = on_mesh(1)?;
+    let base = fig10(1)?;
     let runs = repeats.min(5);
     let mut text = String::new();
     writeln!(
@@ -221,7 +221,7 @@ fn cost(repeats: usize) -> anyhow::Result<()> {
     let cases =
         ([1.0, 2.0, 4.0, 8.0, 16.0].map(|d| (d, 1)).into_iter()).chain([(2.0, 2), (2.0, 4)]);
     for (duration, refinement) in cases {
-        let mut s = on_mesh(refinement)?;
+        let mut s = fig10(refinement)?;
         s.integration.duration = duration;
         let basis = default_basis(&s)?.size();
         let t = median_seconds(runs, || {

@@ -21,7 +21,6 @@ use crate::sim::linear::radial_reach;
 use crate::sim::output::output_decimator;
 use crate::sim::scenario::{Direction, Quantity};
 use crate::sim::{ContactEvent, RawOutput, SimError, default_basis, run_reduced};
-use crate::units::rpm_from_rad_per_s;
 
 /// Simulated time kept before the recording for the filters to settle
 /// (s): 50 ms, far beyond the anti-alias filters' half-lengths (~1 ms).
@@ -313,17 +312,12 @@ fn assemble(
     let speed_samples = (duration * SPEED_RATE_HZ).round() as usize;
     let speeds = spools
         .iter()
-        .map(|(name, spool, rpm)| SpeedSeries {
+        .map(|(name, spool, _)| SpeedSeries {
             spool: name.to_string(),
             sample_rate_hz: SPEED_RATE_HZ,
-            rpm: if spool_speeds.is_constant() {
-                vec![*rpm; speed_samples]
-            } else {
-                let profile = spool_speeds.of(*spool);
-                (0..speed_samples)
-                    .map(|k| rpm_from_rad_per_s(profile.speed(k as f64 / SPEED_RATE_HZ)))
-                    .collect()
-            },
+            rpm: spool_speeds
+                .of(*spool)
+                .rpm_samples(SPEED_RATE_HZ, speed_samples),
         })
         .collect();
     let state = contact_state(&raw.events, fs, n);

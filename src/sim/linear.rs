@@ -17,6 +17,19 @@ use super::scenario::{InitialState, Quantity, Scenario};
 use crate::modal::{ComplexModes, ReducedSystem};
 use crate::model::DOF_PER_NODE;
 
+/// One signal to evaluate: a row of the modal basis (physical DOF or a
+/// combination of them, e.g. rotor minus casing), its quantity, and the
+/// first grid sample wanted.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// c with signal = c · q (r values).
+    pub row: Vec<f64>,
+    /// Displacement, velocity or acceleration of c · q.
+    pub quantity: Quantity,
+    /// Samples `from..len` of the grid are returned.
+    pub from: usize,
+}
+
 impl Output {
     /// Its share of each complex mode of `modes`: c S⁻¹ V_top for a
     /// displacement, c V_vel for a velocity, c V_vel λ for an acceleration
@@ -31,19 +44,6 @@ impl Output {
                 .collect(),
         }
     }
-}
-
-/// One signal to evaluate: a row of the modal basis (physical DOF or a
-/// combination of them, e.g. rotor minus casing), its quantity, and the
-/// first grid sample wanted.
-#[derive(Debug, Clone)]
-pub struct Output {
-    /// c with signal = c · q (r values).
-    pub row: Vec<f64>,
-    /// Displacement, velocity or acceleration of c · q.
-    pub quantity: Quantity,
-    /// Samples `from..len` of the grid are returned.
-    pub from: usize,
 }
 
 /// A uniform grid: sample k at `first_time + k · dt` (s), k < `len`.
@@ -233,6 +233,7 @@ fn add_free_response(
         .map(|k| (0..2 * r).map(|i| w[(k, i)] * z[i]).sum())
         .collect();
     let lambda = modes.eigenvalues();
+    let steps: Vec<Complex<f64>> = lambda.iter().map(|l| (l * grid.dt).exp()).collect();
     for (o, out) in outputs.iter().zip(series.iter_mut()) {
         let weights: Vec<Complex<f64>> = (o.observation(&modes).iter().zip(&eta))
             .map(|(c, e)| -c * e)
@@ -243,7 +244,6 @@ fn add_free_response(
             let mut terms: Vec<Complex<f64>> = (weights.iter().zip(lambda))
                 .map(|(a, l)| a * (l * k0 * grid.dt).exp())
                 .collect();
-            let steps: Vec<Complex<f64>> = lambda.iter().map(|l| (l * grid.dt).exp()).collect();
             for x in chunk {
                 *x += terms.iter().map(|t| t.re).sum::<f64>();
                 terms.iter_mut().zip(&steps).for_each(|(t, e)| *t *= e);
@@ -304,8 +304,9 @@ pub(crate) fn spectral_response(
     }
     let mut spectra = ForceSpectra::new(len, grid.dt, bins);
     spectra.add_background(&s.background);
+    let inner = s.speeds().inner;
     for t in &s.transients {
-        for (dof, series) in t.forces(&s.speeds().inner, grid.first_time, grid.dt, len) {
+        for (dof, series) in t.forces(&inner, grid.first_time, grid.dt, len) {
             spectra.add_series(dof, &series);
         }
     }

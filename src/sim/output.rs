@@ -11,7 +11,6 @@ use serde::Serialize;
 
 use super::excitation::SpoolRef;
 use crate::sensor::tach::{TachSpec, tach_pulses_from_angle};
-use crate::units::rpm_from_rad_per_s;
 
 use super::{ContactEvent, RawOutput, Scenario, SimError, StepPlan, basis_cutoff_hz};
 use crate::modal::ReducedSystem;
@@ -111,9 +110,7 @@ impl SpoolTrack {
                 SpoolRef::Outer => "outer",
             }
             .into(),
-            speed_rpm: (0..samples)
-                .map(|k| rpm_from_rad_per_s(profile.speed(k as f64 / rate)))
-                .collect(),
+            speed_rpm: profile.rpm_samples(rate, samples),
             pulse_times_s,
             revolutions: (profile.angle(duration) - profile.angle(0.0)) / TAU,
         })

@@ -132,12 +132,12 @@ pub struct RubSpec {
     pub closure: Vec<[f64; 2]>,
 }
 
-/// 0.01 m/s: three decades below the ~40 m/s onset rate of the paper's
-/// dent at 2400 rpm, so it only acts on true grazing contacts.
 fn is_penetration_rate(r: &DampingRate) -> bool {
     *r == DampingRate::Penetration
 }
 
+/// 0.01 m/s: three decades below the ~40 m/s onset rate of the paper's
+/// dent at 2400 rpm, so it only acts on true grazing contacts.
 fn default_min_impact_velocity() -> f64 {
     0.01
 }

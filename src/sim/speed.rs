@@ -11,7 +11,7 @@ use rand::{RngExt, SeedableRng, rngs::StdRng};
 use serde::{Deserialize, Serialize};
 
 use crate::input::{Checker, InputError};
-use crate::units::rad_per_s_from_rpm;
+use crate::units::{rad_per_s_from_rpm, rpm_from_rad_per_s};
 
 /// Sinusoids summed into a drift: enough that the drift looks random over
 /// a recording, few enough that evaluating it every step stays cheap.
@@ -250,6 +250,20 @@ impl SpeedProfile {
         }
     }
 
+    /// Ω at `count` samples k / `rate_hz` (s), in rpm: a speed channel.
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let ramp = SpeedProfile::table(vec![(0.0, 0.0), (1.0, 2.0 * std::f64::consts::PI)]);
+    /// let rpm = ramp.rpm_samples(2.0, 3);
+    /// assert!(rpm.iter().zip([0.0, 30.0, 60.0]).all(|(a, b)| (a - b).abs() < 1e-12));
+    /// ```
+    pub fn rpm_samples(&self, rate_hz: f64, count: usize) -> Vec<f64> {
+        (0..count)
+            .map(|k| rpm_from_rad_per_s(self.speed(k as f64 / rate_hz)))
+            .collect()
+    }
+
     /// The time (s) at which the angle has grown by `turn` (rad, > 0) from
     /// its value at `t` (s): Newton's method on θ(t') − θ(t) − turn from
     /// t + turn / Ω(t) (one step at a constant speed).
@@ -359,8 +373,9 @@ impl SpoolSpeeds {
     }
 }
 
-/// Checks `[operating.profile]` (or `[operating.outer_profile]`, named by
-/// `field`); `set_rpm` is the set point a drift varies around (rpm).
+/// Checks the profile `spec` of the file's `field` (`operating.profile`,
+/// named in errors); `set_rpm` is the set point a drift varies around
+/// (rpm).
 pub(crate) fn check_profile(
     c: &Checker,
     field: &str,

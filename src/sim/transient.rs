@@ -254,14 +254,14 @@ impl Transient {
                 let spool = inner.scaled(speed_factor);
                 pair(node, &|t| {
                     let on = ((t - start) / rise).clamp(0.0, 1.0);
-                    let (w, a) = (spool.speed(t), spool.acceleration(t));
+                    let (turned, w, a) = spool.state(t);
                     // The mass's reaction m e (Ω² e_r − Ω̇ e_θ), switched
                     // on (the Ω̇ part trails, as for `sim::propagate`'s
                     // unbalances); at a constant speed it is an exact 0.
                     let switch = 1.0 - (PI * on).cos();
                     let radial = moment * w * w * 0.5 * switch;
                     let tangential = moment * a * 0.5 * switch;
-                    let angle = spool.angle(t) + phase;
+                    let angle = turned + phase;
                     let (cos, sin) = (angle.cos(), angle.sin());
                     [
                         radial * cos + tangential * sin,
