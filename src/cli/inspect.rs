@@ -260,11 +260,8 @@ fn text(r: &Report) -> anyhow::Result<String> {
 /// N·f1 (Hz) from what the measured recording holds: the blade count of
 /// its recording record and the mean of its `/speed/lp` series.
 fn impact_frequency_hz(rec: &Recording) -> Option<f64> {
-    let blades: f64 = rec.info.get("blades")?.parse().ok()?;
-    let lp = rec
-        .speeds
-        .iter()
-        .find(|s| s.spool == "lp" && !s.rpm.is_empty())?;
+    let blades = rec.blade_count().ok().flatten()? as f64;
+    let lp = rec.speed_series("lp")?;
     let rpm = lp.rpm.iter().sum::<f64>() / lp.rpm.len() as f64;
     Some(blades * rpm / 60.0).filter(|f| *f > 0.0)
 }

@@ -43,20 +43,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             0.5 * fs
         );
     }
-    let tach = |spool: &str| {
-        (rec.tach.iter())
-            .find(|t| t.spool == spool && !t.pulse_times_s.is_empty())
-            .map(|t| t.pulse_times_s.as_slice())
-    };
-    let inner = tach("lp").ok_or_else(|| {
+    let inner = rec.tach_pulses("lp").ok_or_else(|| {
         anyhow!("{file}: no tach pulses of the inner spool (/tach/lp): a waterfall needs them for the speed and the order tracking")
     })?;
-    let blades = match rec.info.get("blades") {
-        Some(b) => Some(b.parse::<usize>().map_err(|_| {
-            anyhow!("{file}: rubsim.recording 'blades' = {b:?} is not a whole number")
-        })?),
-        None => None,
-    };
+    let blades = rec.blade_count().with_context(|| file.to_string())?;
     let x: Vec<f64> = signal.samples.iter().map(|&v| f64::from(v)).collect();
     let figure = WaterfallInput {
         signal: &x,
@@ -64,7 +54,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
         channel: &signal.name,
         unit: &signal.unit,
         inner_tach_s: inner,
-        outer_tach_s: tach("hp"),
+        outer_tach_s: rec.tach_pulses("hp"),
         blades,
         max_frequency_hz: a.max_frequency,
         slice_s: a.slice,

@@ -7,7 +7,7 @@ use anyhow::{Context as _, anyhow, bail};
 use super::extract::{Context, Settings, extract};
 use super::feature_set::FeatureSet;
 use super::framing::Framing;
-use crate::record::{Recording, Signal, SpeedSeries};
+use crate::record::{Recording, Signal};
 
 /// Shortest frame the extractor accepts (samples).
 const MIN_FRAME_SAMPLES: usize = 64;
@@ -58,12 +58,10 @@ pub struct FeatureRow {
 /// tach pulses of spools `lp` (inner) and `hp` (outer). The signal unit is
 /// left for the caller.
 pub fn context(rec: &Recording) -> anyhow::Result<Context> {
-    let blades: usize = (rec.info.get("blades"))
-        .ok_or_else(|| anyhow!("the rubsim.recording record has no 'blades'"))?
-        .parse()
-        .map_err(|_| anyhow!("rubsim.recording 'blades' is not a whole number"))?;
+    let blades = (rec.blade_count()?)
+        .ok_or_else(|| anyhow!("the rubsim.recording record has no 'blades'"))?;
     let speed_hz = |spool: &str| -> anyhow::Result<f64> {
-        (speed_series(rec, spool).and_then(|s| mean_hz(&s.rpm)))
+        (rec.speed_series(spool).and_then(|s| mean_hz(&s.rpm)))
             .ok_or_else(|| anyhow!("no /speed/{spool} series"))
     };
     let tach = |spool: &str| {
@@ -82,11 +80,6 @@ pub fn context(rec: &Recording) -> anyhow::Result<Context> {
     })
 }
 
-/// The non-empty `/speed/<spool>` series.
-fn speed_series<'a>(rec: &'a Recording, spool: &str) -> Option<&'a SpeedSeries> {
-    (rec.speeds.iter()).find(|s| s.spool == spool && !s.rpm.is_empty())
-}
-
 /// Mean of speeds in rpm, in Hz; None for none.
 fn mean_hz(rpm: &[f64]) -> Option<f64> {
     (!rpm.is_empty()).then(|| rpm.iter().sum::<f64>() / rpm.len() as f64 / 60.0)
@@ -97,7 +90,7 @@ fn mean_hz(rpm: &[f64]) -> Option<f64> {
 /// straight lines and held beyond its ends, so a window's f1 or f2 follows
 /// a run-up without the half-sample lag of a mean of the samples inside.
 fn window_speed_hz(rec: &Recording, spool: &str, start_s: f64, duration_s: f64) -> Option<f64> {
-    let s = speed_series(rec, spool)?;
+    let s = rec.speed_series(spool)?;
     let rate = s.sample_rate_hz;
     let rpm_at = |t: f64| {
         let u = (t * rate).clamp(0.0, (s.rpm.len() - 1) as f64);

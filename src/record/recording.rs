@@ -39,6 +39,32 @@ pub struct Recording {
     pub scenario_json: String,
 }
 
+impl Recording {
+    /// The blade count N of the `rubsim.recording` record: `Ok(None)` when
+    /// absent, an error naming the value when it is not a whole number.
+    pub(crate) fn blade_count(&self) -> anyhow::Result<Option<usize>> {
+        (self.info.get("blades"))
+            .map(|b| {
+                b.parse().map_err(|_| {
+                    anyhow::anyhow!("rubsim.recording 'blades' = {b:?} is not a whole number")
+                })
+            })
+            .transpose()
+    }
+
+    /// The non-empty `/speed/<spool>` series.
+    pub(crate) fn speed_series(&self, spool: &str) -> Option<&SpeedSeries> {
+        (self.speeds.iter()).find(|s| s.spool == spool && !s.rpm.is_empty())
+    }
+
+    /// The non-empty tach pulse train of `spool` (s).
+    pub(crate) fn tach_pulses(&self, spool: &str) -> Option<&[f64]> {
+        (self.tach.iter())
+            .find(|t| t.spool == spool && !t.pulse_times_s.is_empty())
+            .map(|t| t.pulse_times_s.as_slice())
+    }
+}
+
 /// A uniformly sampled signal; sample `k` is at `k / sample_rate_hz` s.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Signal {
