@@ -11,6 +11,7 @@ use rubsim::features::spectrum::Spectrum;
 use rubsim::features::window::Window;
 use rubsim::modal::{Basis, ReducedSystem};
 use rubsim::model::{DOF_PER_NODE, DampingSpec};
+use rubsim::sim::scheme::SchemeSpec;
 use rubsim::sim::{Response, Scenario, SimError, run_raw, simulate, simulate_in};
 
 fn load(name: &str) -> Scenario {
@@ -278,6 +279,51 @@ fn doubled_inner_rotor_damping_makes_fig17_computable() {
         matches!(casing_only, Err(SimError::BlowUp { .. })),
         "casing damping × 3: {:?}",
         casing_only.map(|r| r.events.len())
+    );
+}
+
+/// Generalised-α (`integration.scheme`) is second-order accurate like
+/// Newmark and damps only what the step barely resolves: at the dent-
+/// resolving step (9.8 µs) with ρ∞ = 0.5 the paper's κ = 1.6 rub case keeps
+/// its 240 Hz line and casing RMS within 1 % (Newmark's own convergence
+/// error at Δt/2 is 0.8 % on the RMS).
+#[test]
+fn generalised_alpha_keeps_the_papers_rub_response() {
+    let newmark = run(&load("paper_fig10_rub_k1.6"));
+    let mut s = load("paper_fig10_rub_k1.6");
+    s.integration.scheme = SchemeSpec::GeneralizedAlpha { rho_infinity: 0.5 };
+    let alpha = run(&s);
+    let (line_n, line_a) = (amp(&casing(&newmark), 240.0), amp(&casing(&alpha), 240.0));
+    let rms_of = |r: &Response| rms(channel(r, "node44_y_acceleration"));
+    let (rms_n, rms_a) = (rms_of(&newmark), rms_of(&alpha));
+    println!("240 Hz: {line_a:.4} vs {line_n:.4} m/s²; RMS {rms_a:.3} vs {rms_n:.3} m/s²");
+    assert!((line_a / line_n - 1.0).abs() < 0.01);
+    assert!((rms_a / rms_n - 1.0).abs() < 0.01);
+}
+
+/// Numerical dissipation does not make Fig. 17(c) computable: the
+/// friction-driven whirl at kc = 2e8 still diverges with the most
+/// dissipative generalised-α (ρ∞ = 0) at the dent-resolving step (its
+/// damping ratio there, ≈ 1.6e-4 at the 1.15 kHz casing mode, is below the
+/// mode's own), and at the paper's Δt = 1e-4 s, where it damps that mode by
+/// ≈ 7 %, a 669 Hz whirl grows instead (docs/simulation.md).
+#[test]
+fn numerical_damping_does_not_stabilise_the_friction_whirl() {
+    let mut s = load("paper_fig17_kc_2e8");
+    s.integration.scheme = SchemeSpec::GeneralizedAlpha { rho_infinity: 0.0 };
+    let fine = simulate(&s);
+    assert!(
+        matches!(fine, Err(SimError::BlowUp { .. })),
+        "{:?}",
+        fine.map(|r| r.events.len())
+    );
+    s.integration.time_step = Some(1e-4);
+    s.integration.output_rate_hz = 5000.0;
+    let coarse = simulate(&s);
+    assert!(
+        matches!(coarse, Err(SimError::SelfExcited { growth, .. }) if growth > 100.0),
+        "{:?}",
+        coarse.map(|r| r.events.len())
     );
 }
 

@@ -208,6 +208,22 @@ fn bad_scenarios_are_refused_and_write_nothing() {
             ("[rub]", BEARING),
             "bearing_defects[0].elements",
         ),
+        (
+            "rho_infinity",
+            (
+                "output_rate_hz = 25600.0",
+                "output_rate_hz = 25600.0\nscheme = { kind = \"generalized_alpha\", rho_infinity = 1.5 }",
+            ),
+            "field `integration.scheme.rho_infinity` = 1.5: allowed: 0 to 1",
+        ),
+        (
+            "scheme_kind",
+            (
+                "output_rate_hz = 25600.0",
+                "output_rate_hz = 25600.0\nscheme = { kind = \"hht\" }",
+            ),
+            "unknown variant `hht`",
+        ),
     ] {
         let dir = tmp(name);
         let scenario = variant(&dir, |t| {

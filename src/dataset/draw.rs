@@ -217,6 +217,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             max_rms_growth: g.max_rms_growth,
             speed_tolerance: None,
             initial_state: Default::default(),
+            scheme: Default::default(),
         },
         outputs: probes(d),
     };

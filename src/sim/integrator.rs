@@ -1,6 +1,8 @@
 //! Newmark average-acceleration integration of the response to the rub
 //! forces, in a basis of undamped modes, with the rub force implicit
-//! (Wang et al. 2019 integrate with Newmark too, Section 3).
+//! (Wang et al. 2019 integrate with Newmark too, Section 3); generalised-α
+//! (`sim::scheme`) is the dissipative option, stepped the same way with
+//! its own constants.
 //!
 //! The structure is linear and only the contact force depends on its
 //! motion, so a run is the linear response to every other force (unbalance,
@@ -29,6 +31,7 @@ use super::linear::{Grid, Output};
 use super::looseness::LooseMount;
 use super::propagate::{Segment, segments};
 use super::scenario::{Quantity, Rub, Scenario};
+use super::scheme::Scheme;
 use super::speed::SpoolSpeeds;
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
@@ -41,24 +44,6 @@ const BLOW_UP_DISPLACEMENT: f64 = 1.0;
 const MAX_NEWTON: usize = 50;
 /// Newton tolerance on the relative displacement (m).
 const NEWTON_TOL: f64 = 1e-13;
-
-/// Newmark constants for β = 1/4, γ = 1/2 (trapezoidal rule).
-#[derive(Debug, Clone, Copy)]
-struct Newmark {
-    a0: f64,
-    a1: f64,
-    a2: f64,
-}
-
-impl Newmark {
-    fn new(dt: f64) -> Newmark {
-        Newmark {
-            a0: 4.0 / (dt * dt),
-            a1: 2.0 / dt,
-            a2: 4.0 / dt,
-        }
-    }
-}
 
 /// Time grid of a run.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -196,14 +181,14 @@ struct Element<'a> {
     rel: [Vec<f64>; 2],
 }
 
-/// The Newmark effective matrix at one speed and what follows from it.
+/// The effective matrix of the step at one speed and what follows from it.
 struct Effective {
-    /// S⁻¹, S = a0 I + a1 D(Ω) + Λ, r × r row-major.
+    /// S⁻¹, S = A I + B D(Ω) + E Λ (`Scheme::effective`), r × r row-major.
     s_inv: Vec<f64>,
-    /// S⁻¹ Rᵀ of each element: the modal response to a unit force in x
-    /// and y.
+    /// (1 − αf) S⁻¹ Rᵀ of each element: the modal response to a unit new
+    /// force in x and y.
     response: Vec<[Vec<f64>; 2]>,
-    /// H = R S⁻¹ Rᵀ of all elements stacked (m/N), (2m)² row-major.
+    /// H = (1 − αf) R S⁻¹ Rᵀ of all elements stacked (m/N), (2m)² row-major.
     compliance: Vec<f64>,
 }
 
@@ -211,7 +196,7 @@ impl Effective {
     /// Forms S at inner speed Ω1 (rad/s) and ratio κ and inverts it.
     fn at(
         reduced: &ReducedSystem,
-        newmark: Newmark,
+        scheme: Scheme,
         elements: &[Element],
         speed: f64,
         ratio: f64,
@@ -219,22 +204,27 @@ impl Effective {
         let r = reduced.size();
         let d = reduced.damping_at(speed, ratio);
         let omega_sq = reduced.omega_squared();
+        let (mass, damping, stiffness) = scheme.effective();
         let s = DMatrix::from_fn(r, r, |i, j| {
-            newmark.a1 * d[(i, j)]
+            damping * d[(i, j)]
                 + if i == j {
-                    newmark.a0 + omega_sq[i]
+                    mass + stiffness * omega_sq[i]
                 } else {
                     0.0
                 }
         });
         let s_inv = s
             .try_inverse()
-            .expect("the Newmark effective matrix a0 I + a1 D + Λ is regular");
+            .expect("the effective matrix A I + B D + E Λ is regular");
+        // The new force enters with weight 1 − αf (1 for Newmark).
+        let weight = 1.0 - scheme.alpha_f;
         let response: Vec<[Vec<f64>; 2]> = (elements.iter())
             .map(|e| {
                 [0, 1].map(|dir| {
                     (0..r)
-                        .map(|i| (0..r).map(|j| s_inv[(i, j)] * e.rel[dir][j]).sum())
+                        .map(|i| {
+                            weight * (0..r).map(|j| s_inv[(i, j)] * e.rel[dir][j]).sum::<f64>()
+                        })
                         .collect::<Vec<f64>>()
                 })
             })
@@ -258,7 +248,7 @@ impl Effective {
 pub struct Integrator<'a> {
     scenario: &'a Scenario,
     plan: StepPlan,
-    newmark: Newmark,
+    scheme: Scheme,
     omega_sq: Vec<f64>,
     probe_rows: Vec<Vec<f64>>,
     elements: Vec<Element<'a>>,
@@ -331,7 +321,7 @@ impl<'a> Integrator<'a> {
         let mut integrator = Integrator {
             scenario,
             plan,
-            newmark: Newmark::new(plan.time_step),
+            scheme: Scheme::new(scenario.integration.scheme, plan.time_step),
             probe_rows: scenario.outputs.iter().map(|p| row(p.dof())).collect(),
             omega_sq: reduced.omega_squared().to_vec(),
             elements: rub.chain(mounts).collect(),
@@ -349,11 +339,11 @@ impl<'a> Integrator<'a> {
         integrator
     }
 
-    /// The Newmark effective matrix of segment `k`.
+    /// The effective matrix of segment `k`.
     fn effective(&self, k: usize) -> Effective {
         Effective::at(
             self.reduced,
-            self.newmark,
+            self.scheme,
             &self.elements,
             self.segments[k].speed,
             self.scenario.ratio,
@@ -444,7 +434,7 @@ impl<'a> Integrator<'a> {
     fn integrate_nonlinear(&self, out: &mut RawOutput, lin: &[LinearPart]) -> Result<(), SimError> {
         let r = self.reduced.size();
         let dt = self.plan.time_step;
-        let nm = self.newmark;
+        let scheme = self.scheme;
         let m = self.elements.len();
         let first_step = out.first_step;
         let kept = self.plan.steps - first_step;
@@ -455,7 +445,9 @@ impl<'a> Integrator<'a> {
         let mut previous = vec![Kinematics::default(); m];
         let mut accel_n = vec![[0.0; 2]; m];
         let (mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
-        let (half_dt, two_over_dt) = (0.5 * dt, 2.0 / dt);
+        // Each element's force at the previous step: generalised-α weighs it
+        // by αf in the balance.
+        let mut force_n = vec![[0.0; 2]; m];
         let mut effective = self.effective(0);
         let mut next_segment = 1;
         for step in 0..self.plan.steps {
@@ -464,14 +456,21 @@ impl<'a> Integrator<'a> {
                 next_segment += 1;
             }
             let t = self.plan.start + (step + 1) as f64 * dt;
-            // S q' = a + a0 q + a2 v + D w with w = a1 q + v (no external
-            // force: the nonlinear response only). Since
-            // D = (S − a0 I − Λ)/a1, S⁻¹ D w = w/a1 − S⁻¹ (a0 I + Λ) w/a1, so
-            // q' = q + (Δt/2) v + S⁻¹ g, g = a + (2/Δt) v − Λ (q + (Δt/2) v):
-            // one dense product per step (β = 1/4, γ = 1/2).
+            // q' = h + S⁻¹ (g + αf Rᵀ F_n) + (1 − αf) S⁻¹ Rᵀ F_{n+1}, the
+            // damping matrix eliminated from the history (`Scheme::history`;
+            // no external force: the nonlinear response only): one dense
+            // product per step.
             for i in 0..r {
-                hist[i] = q[i] + half_dt * v[i];
-                rhs[i] = a[i] + two_over_dt * v[i] - self.omega_sq[i] * hist[i];
+                (hist[i], rhs[i]) = scheme.history(self.omega_sq[i], q[i], v[i], a[i]);
+            }
+            if scheme.alpha_f != 0.0 {
+                for (e, f) in self.elements.iter().zip(&force_n) {
+                    for (dir, fd) in f.iter().enumerate().filter(|(_, f)| **f != 0.0) {
+                        for (x, row) in rhs.iter_mut().zip(&e.rel[dir]) {
+                            *x += scheme.alpha_f * fd * row;
+                        }
+                    }
+                }
             }
             matvec(&effective.s_inv, &rhs, &mut q_new);
             for i in 0..r {
@@ -490,6 +489,7 @@ impl<'a> Integrator<'a> {
                 t,
                 predicted: &predicted,
                 previous: &previous,
+                previous_acceleration: &accel_n,
                 external: &external,
             };
             let (d, forces, iters) =
@@ -515,22 +515,24 @@ impl<'a> Integrator<'a> {
                     ));
                 }
                 let p = previous[k];
-                let dv = [0, 1].map(|i| nm.a1 * (d[k][i] - p.displacement[i]) - p.velocity[i]);
-                let da = [0, 1].map(|i| {
-                    nm.a0 * (d[k][i] - p.displacement[i]) - nm.a2 * p.velocity[i] - accel_n[k][i]
-                });
+                let dd = [0, 1].map(|i| d[k][i] - p.displacement[i]);
+                let pa = accel_n[k];
+                let dv = [0, 1].map(|i| scheme.velocity(dd[i], p.velocity[i], pa[i]));
+                let da = [0, 1].map(|i| scheme.acceleration(dd[i], p.velocity[i], pa[i]));
                 previous[k] = Kinematics {
                     displacement: d[k],
                     velocity: dv,
                 };
                 accel_n[k] = da;
+                force_n[k] = forces[k];
             }
             if let Some(tr) = tracker.as_mut() {
                 tr.advance(t, dt);
             }
             for i in 0..r {
-                let a_new = nm.a0 * (q_new[i] - q[i]) - nm.a2 * v[i] - a[i];
-                v[i] = nm.a1 * (q_new[i] - q[i]) - v[i];
+                let dq = q_new[i] - q[i];
+                let a_new = scheme.acceleration(dq, v[i], a[i]);
+                v[i] = scheme.velocity(dq, v[i], a[i]);
                 a[i] = a_new;
                 q[i] = q_new[i];
             }
@@ -644,7 +646,7 @@ impl<'a> Integrator<'a> {
     ) -> BladeForce {
         let profile = &self.speeds.inner;
         let (turned, spin, _) = profile.state(t);
-        let a1 = self.newmark.a1;
+        let a1 = self.scheme.c1;
         let mut total = BladeForce::default();
         for blade in 0..rub.blades {
             let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + turned;
@@ -698,15 +700,16 @@ impl<'a> Integrator<'a> {
         compliance: &[f64],
         tracker: &mut Option<ContactTracker>,
     ) -> Result<Solved, SimError> {
-        let nm = self.newmark;
+        let scheme = self.scheme;
         let m = self.elements.len();
         let n = 2 * m;
         let h = |a: usize, b: usize| compliance[a * n + b];
         let mut d = s.predicted.to_vec();
         let total = |k: usize, d: [f64; 2]| {
-            let (p, e) = (s.previous[k], s.external[k]);
-            let rate =
-                [0, 1].map(|i| nm.a1 * (d[i] - p.displacement[i]) - p.velocity[i] + e.velocity[i]);
+            let (p, pa, e) = (s.previous[k], s.previous_acceleration[k], s.external[k]);
+            let rate = [0, 1].map(|i| {
+                scheme.velocity(d[i] - p.displacement[i], p.velocity[i], pa[i]) + e.velocity[i]
+            });
             ([0, 1].map(|i| d[i] + e.displacement[i]), rate)
         };
         let evaluate = |d: &[[f64; 2]], tracker: &mut Option<ContactTracker>| {
@@ -775,6 +778,8 @@ struct Step<'s> {
     predicted: &'s [[f64; 2]],
     /// Each element's response at the previous step.
     previous: &'s [Kinematics],
+    /// Each element's response acceleration at the previous step (m/s²).
+    previous_acceleration: &'s [[f64; 2]],
     /// Each element's linear part at the end of the step.
     external: &'s [Kinematics],
 }

@@ -12,6 +12,7 @@ pub mod output;
 pub mod propagate;
 pub mod psd;
 pub mod scenario;
+pub mod scheme;
 pub mod speed;
 pub mod transient;
 

@@ -11,6 +11,7 @@ use super::excitation::{
     check_tones,
 };
 use super::looseness::{LooseMount, LooseMountSpec, check_loose_mounts};
+use super::scheme::SchemeSpec;
 use super::speed::{ProfileSpec, SpeedProfile, SpoolSpeeds, check_profile};
 use super::transient::{
     BearingDefectSpec, ImpactSpec, Transient, UnbalanceStepSpec, check_transients,
@@ -199,6 +200,10 @@ pub struct IntegrationSpec {
     /// The state at t = −settle: on the steady orbit (default) or at rest.
     #[serde(default, skip_serializing_if = "InitialState::is_steady")]
     pub initial_state: InitialState,
+    /// How the contact response is stepped: Newmark (default, the paper's)
+    /// or generalised-α with numerical damping (`sim::scheme`).
+    #[serde(default, skip_serializing_if = "SchemeSpec::is_newmark")]
+    pub scheme: SchemeSpec,
 }
 
 /// Where a run starts, at t = −settle.
@@ -309,6 +314,7 @@ impl Default for IntegrationSpec {
             max_rms_growth: default_max_rms_growth(),
             speed_tolerance: None,
             initial_state: InitialState::Steady,
+            scheme: SchemeSpec::Newmark,
         }
     }
 }
@@ -560,6 +566,15 @@ impl Scenario {
         }
         if let Some(f) = g.basis_cutoff_hz {
             c.positive("integration.basis_cutoff_hz", f, "Hz")?;
+        }
+        if let SchemeSpec::GeneralizedAlpha { rho_infinity } = g.scheme {
+            c.within(
+                "integration.scheme.rho_infinity",
+                rho_infinity,
+                0.0,
+                1.0,
+                "0 to 1 (the spectral radius at ωΔt → ∞)",
+            )?;
         }
         let tones = check_tones(&c, &file.tones, &model, op.ratio)?;
         let background = check_background(&c, &file.background, &model, 0.5 * g.output_rate_hz)?;
