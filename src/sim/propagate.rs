@@ -1,19 +1,22 @@
 //! The linear part of a run under a changing speed: the closed form of
 //! `sim::linear` needs one speed, so here the response is propagated step
 //! by step in the complex state-space modes of the reduced system
-//! (`ComplexModes`: diagonal, so a step costs O(2r) per force). The speed
-//! is taken piecewise constant: the run is cut into [`Segment`]s over which
-//! Ω1 stays within a tolerance of the segment's reference speed, the modes
-//! are re-derived at each, and the state crosses from one set of modes to
-//! the next through the physical state z = [S q, q̇] (η' = V'⁻¹ V η).
+//! (`ComplexModes`: diagonal). The speed is taken piecewise constant: the
+//! run is cut into [`Segment`]s over which Ω1 stays within a tolerance of
+//! the segment's reference speed, the modes are re-derived at each, and the
+//! state crosses from one set of modes to the next through the physical
+//! state z = [S q, q̇] (η' = V'⁻¹ V η).
 //!
 //! Speed-locked forces (unbalance with its angular-acceleration term,
-//! tones, bows, static loads) are integrated per step exactly for a force
-//! e^{iνs}(G_n + (G̃_{n+1} − G_n) s/h): ν the force's frequency at the
-//! segment's speed, G its slowly varying complex amplitude times the phase
-//! left after ν (linear across the step, so exact at constant speed). The
-//! state starts on the steady orbit at the first step's speed, so there is
-//! no start-up transient, or at rest (`integration.initial_state`).
+//! tones, bows, static loads) are e^{iν(t − t_s)} S(t): ν the force's
+//! frequency at the segment's speed, S its slowly varying complex amplitude
+//! (the phase left after ν), sampled at knots ([`KNOT_SPACING_S`] apart
+//! and at the profile's kinks) and linear between them, so exact at a
+//! constant speed. Their modal response is the particular one of a linear
+//! S plus a free part that only decays: a step costs O(modes + forces) per
+//! output, a knot O(forces × modes). The state starts on the steady orbit
+//! at the first step's speed, so there is no start-up transient, or at
+//! rest (`integration.initial_state`).
 
 use nalgebra::Complex;
 
@@ -141,37 +144,40 @@ pub(crate) fn locked_forces(s: &Scenario) -> Vec<LockedForce> {
     unbalance.chain(tones).chain(preloads).chain(bows).collect()
 }
 
-/// The step integrals of a mode λ under a force e^{iνs} (1, s/h) over a
-/// step h (s): ∫₀ʰ e^{λ(h−s)} e^{iνs} (1, s/h) ds, written with
-/// e^{λh} eˣ = e^{iνh} (x = (iν − λ)h) so neither overflows, and by their
-/// series near x = 0 where the closed forms cancel.
-fn step_integrals(lambda: C, nu: f64, h: f64) -> (C, C) {
-    let x = (C::new(0.0, nu) - lambda) * h;
-    let decay = (lambda * h).exp();
-    if x.norm() < 1e-3 {
-        (
-            decay * h * (1.0 + x * (0.5 + x * (1.0 / 6.0 + x / 24.0))),
-            decay * h * (0.5 + x * (1.0 / 3.0 + x * (0.125 + x / 30.0))),
-        )
-    } else {
-        let turn = C::from_polar(1.0, nu * h);
-        (
-            h * (turn - decay) / x,
-            h * (turn * (x - 1.0) + decay) / (x * x),
-        )
-    }
-}
+/// Spacing (s) of the knots at which the speed-locked forces' slow
+/// amplitudes are sampled (and at every kink of the speed profile):
+/// between knots a force is e^{iν(t − t_s)} times an amplitude linear in t.
+/// Exact at a constant speed (the amplitude is constant); under a changing
+/// speed the error is second order in the spacing, measured against a knot
+/// at every step: 7e-8 of the RMS of the clean casing signals of a
+/// drifting default recording (4e-7 at 2.5e-4 s); on a 0.5 s ramp to
+/// 4800 rpm it leaves the error against a fine Newmark integration
+/// unchanged (9.6e-5 of the peak, the speed tolerance's).
+const KNOT_SPACING_S: f64 = 1e-4;
 
-/// One segment's modes and per-step coefficients.
+/// One segment's modes and per-force coefficients.
 struct Stage {
     modes: ComplexModes,
     /// e^{λh} per mode.
     decay: Vec<C>,
-    /// Per force: its frequency ν at the segment's speed (rad/s), and per
-    /// mode b I0 and b I1/h (b its participation).
-    kernels: Vec<(f64, Vec<C>, Vec<C>)>,
+    /// Per force: its frequency ν at the segment's speed (rad/s), e^{iνh},
+    /// and per mode b/(iν − λ) and b/(iν − λ)² (b its participation): the
+    /// particular response to e^{iντ} (S + S' τ) is
+    /// b e^{iντ} (S/(iν − λ) − S'/(iν − λ)²).
+    kernels: Vec<Kernel>,
     /// Per output: its observation per mode (acceleration: c V_vel λ).
     observation: Vec<Vec<C>>,
+    /// Per output, per force: Σ_k c_k b_k/(iν − λ_k) and Σ_k c_k b_k/(iν − λ_k)²,
+    /// the output's particular response per unit amplitude and slope.
+    transfer: Vec<Vec<(C, C)>>,
+}
+
+/// A speed-locked force's coefficients in one segment's modes.
+struct Kernel {
+    nu: f64,
+    turn: C,
+    first: Vec<C>,
+    second: Vec<C>,
 }
 
 impl Stage {
@@ -187,26 +193,40 @@ impl Stage {
         let modes = ComplexModes::new_sequential(reduced, speed, s.ratio)
             .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
         let lambda = modes.eigenvalues().to_vec();
-        let kernels = (forces.iter().zip(locked))
+        let kernels: Vec<Kernel> = (forces.iter().zip(locked))
             .map(|((re, im), l)| {
                 let nu = l.order * speed;
                 let (pr, pi) = (modes.participation_of(re), modes.participation_of(im));
-                let (mut a, mut b) = (Vec::new(), Vec::new());
+                let (mut first, mut second) = (Vec::new(), Vec::new());
                 for (k, l) in lambda.iter().enumerate() {
-                    let p = pr[k] + C::new(0.0, 1.0) * pi[k];
-                    let (i0, i1) = step_integrals(*l, nu, h);
-                    a.push(p * i0);
-                    b.push(p * i1);
+                    let inverse = 1.0 / (C::new(0.0, nu) - l);
+                    let b = pr[k] + C::new(0.0, 1.0) * pi[k];
+                    first.push(b * inverse);
+                    second.push(b * inverse * inverse);
                 }
-                (nu, a, b)
+                Kernel {
+                    nu,
+                    turn: C::from_polar(1.0, nu * h),
+                    first,
+                    second,
+                }
             })
             .collect();
-        let observation = outputs.iter().map(|o| o.observation(&modes)).collect();
+        let observation: Vec<Vec<C>> = outputs.iter().map(|o| o.observation(&modes)).collect();
+        let sum = |c: &[C], x: &[C]| c.iter().zip(x).map(|(c, x)| c * x).sum::<C>();
+        let transfer = (observation.iter())
+            .map(|c| {
+                (kernels.iter())
+                    .map(|k| (sum(c, &k.first), sum(c, &k.second)))
+                    .collect()
+            })
+            .collect();
         Ok(Stage {
             decay: lambda.iter().map(|l| (l * h).exp()).collect(),
             modes,
             kernels,
             observation,
+            transfer,
         })
     }
 
@@ -222,6 +242,18 @@ impl Stage {
             );
             for (k, l) in lambda.iter().enumerate() {
                 eta[k] += (pr[k] + C::new(0.0, 1.0) * pi[k]) * g / (C::new(0.0, *nu) - l);
+            }
+        }
+        eta
+    }
+
+    /// The particular modal state of the forces whose current values are
+    /// `value` (e^{iντ} S) and slopes `slope` (e^{iντ} S', 1/s).
+    fn particular(&self, value: &[C], slope: &[C]) -> Vec<C> {
+        let mut eta = vec![C::new(0.0, 0.0); self.decay.len()];
+        for ((k, v), d) in self.kernels.iter().zip(value).zip(slope) {
+            for ((e, a), b) in eta.iter_mut().zip(&k.first).zip(&k.second) {
+                *e += a * v - b * d;
             }
         }
         eta
@@ -254,6 +286,35 @@ pub(crate) fn response(
     grid: Grid,
     outputs: &[Output],
     segments: &[Segment],
+) -> Result<Vec<Vec<f64>>, SimError> {
+    let knot_steps = ((KNOT_SPACING_S / grid.dt).floor() as usize).max(1);
+    let mut series = locked_response(s, reduced, grid, outputs, segments, knot_steps)?;
+    if !(s.background.is_empty() && s.transients.is_empty()) {
+        let spin = background_speed(&s.speeds().inner, grid);
+        let background = super::linear::spectral_response(s, reduced, grid, outputs, spin)?;
+        for (out, b) in series.iter_mut().zip(background) {
+            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+        }
+    }
+    Ok(series)
+}
+
+/// The response to the speed-locked forces, knots every `knot_steps`
+/// steps. Within a segment (modes at one speed, a force at frequency ν)
+/// each force is e^{iν(t − t_s)} S(t), S linear between knots; its modal
+/// response is the particular one, b e^{iν(t − t_s)} (S/(iν − λ) −
+/// S'/(iν − λ)²), plus a free part ξ that only decays (ξ_k ← e^{λh} ξ_k) and
+/// takes up the particular response's jump where S' changes at a knot. A
+/// step then costs O(modes + forces) per output, and O(forces × modes) only
+/// at a knot; with `knot_steps` = 1 it is the exact step-by-step
+/// integration of a force linear across each step.
+fn locked_response(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    grid: Grid,
+    outputs: &[Output],
+    segments: &[Segment],
+    knot_steps: usize,
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let speeds = s.speeds();
     let profile = &speeds.inner;
@@ -292,53 +353,107 @@ pub(crate) fn response(
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
     let stage_at = |speed| Stage::new(s, reduced, &forces, &locked, outputs, speed, h);
+    // Time at the start of step k.
+    let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
+    let segment_end = |i: usize| segments.get(i + 1).map_or(grid.len, |sg| sg.first_step);
     let mut stage = stage_at(segments[0].speed)?;
-    let start = grid.first_time - h;
-    let mut g = amplitudes(start);
+    let start = time(0);
+    // Step-start indices of the profile's kinks: a knot at each (at the
+    // first step start at or after it, a kink within 1e-6 steps of a step
+    // start counted on it), so the amplitude S is smooth between knots.
+    let kink_at: Vec<(usize, f64)> = (profile.kinks())
+        .map(|tk| (((tk - start) / h - 1e-6).ceil().max(0.0) as usize, tk))
+        .collect();
+    let kinks: Vec<usize> = kink_at.iter().map(|k| k.0).collect();
+    // The time (s) forces are read at for step start `k`: a kink's own
+    // time when `k` is on it, so its side is taken from the profile's
+    // exact point, not from the grid's rounding.
+    let read_time = |k: usize| {
+        let t = time(k);
+        (kink_at.iter())
+            .find(|(b, tk)| *b == k && (t - tk).abs() <= 1e-6 * h)
+            .map_or(t, |k| k.1)
+    };
+    // The knot after step-start `k` in segment `segment`.
+    let next_knot = |k: usize, segment: usize| {
+        let kink = kinks.iter().copied().filter(|&b| b > k).min();
+        let regular = (k + knot_steps).min(segment_end(segment));
+        kink.map_or(regular, |b| b.min(regular))
+    };
+    // The forces' amplitudes at a knot's end: just before it at a kink.
+    let amplitudes_before = |k: usize| -> Vec<C> {
+        let t = read_time(k);
+        if kinks.contains(&k) {
+            let (angle, speed, _) = profile.state(t);
+            let state = (angle, speed, profile.acceleration_before(t));
+            locked.iter().map(|l| l.amplitude(state)).collect()
+        } else {
+            amplitudes(t)
+        }
+    };
+    let mut knot_end = next_knot(0, 0);
+    let mut knots = Knots::open(
+        &stage,
+        h,
+        start,
+        amplitudes(read_time(0)),
+        time(knot_end),
+        &amplitudes_before(knot_end),
+    );
     let nus: Vec<f64> = (locked.iter())
         .map(|l| l.order * profile.speed(start))
         .collect();
-    let mut eta = match s.integration.initial_state {
-        InitialState::Steady => stage.steady(&forces, &g, &nus),
+    let eta = match s.integration.initial_state {
+        InitialState::Steady => stage.steady(&forces, &knots.value, &nus),
         InitialState::Rest => vec![C::new(0.0, 0.0); stage.decay.len()],
     };
-    let mut next_segment = 1;
+    let mut xi = knots.free_part(&stage, eta);
+    let mut segment = 0;
     for k in 0..grid.len {
-        if segments
-            .get(next_segment)
-            .is_some_and(|sg| sg.first_step == k)
-        {
-            let next = stage_at(segments[next_segment].speed)?;
-            eta = stage.carry(&next, &eta);
+        let t_start = time(k);
+        if segment_end(segment) == k {
+            let eta = knots.total(&stage, &xi);
+            segment += 1;
+            let next = stage_at(segments[segment].speed)?;
+            let eta = stage.carry(&next, &eta);
             stage = next;
-            next_segment += 1;
+            knot_end = next_knot(k, segment);
+            let (g, end) = (amplitudes(read_time(k)), amplitudes_before(knot_end));
+            knots = Knots::open(&stage, h, t_start, g, time(knot_end), &end);
+            xi = knots.free_part(&stage, eta);
+        } else if k == knot_end {
+            let restart = kinks.contains(&k).then(|| amplitudes(read_time(k)));
+            knot_end = next_knot(k, segment);
+            let end = amplitudes_before(knot_end);
+            knots.next(&stage, &mut xi, (t_start, restart), (time(knot_end), &end));
         }
-        let t = grid.first_time + k as f64 * h;
-        let g_next = amplitudes(t);
-        for (e, d) in eta.iter_mut().zip(&stage.decay) {
-            *e *= d;
+        knots.step(&stage);
+        for (x, d) in xi.iter_mut().zip(&stage.decay) {
+            *x *= d;
         }
-        for ((nu, a, b), (g0, g1)) in stage.kernels.iter().zip(g.iter().zip(&g_next)) {
-            let delta = g1 * C::from_polar(1.0, -nu * h) - g0;
-            for ((e, a), b) in eta.iter_mut().zip(a).zip(b) {
-                *e += a * g0 + b * delta;
-            }
-        }
-        g = g_next;
-        for (((o, obs), out), direct) in (outputs.iter().zip(&stage.observation))
+        let t = t_start + h;
+        // A sample on a kink reads the force after it (a profile's state at
+        // a table point is the segment's after it); the modal state is
+        // continuous there, only the direct part of an acceleration jumps.
+        let after_kink = kinks
+            .contains(&(k + 1))
+            .then(|| amplitudes(read_time(k + 1)));
+        let force_now = after_kink.as_deref().unwrap_or(&knots.value);
+        for (((o, obs), out), (transfer, direct)) in (outputs.iter().zip(&stage.observation))
             .zip(series.iter_mut())
-            .zip(&feedthrough)
+            .zip(stage.transfer.iter().zip(&feedthrough))
         {
             if k < o.from {
                 continue;
             }
-            let mut y: f64 = obs
-                .iter()
-                .zip(&eta)
+            let free: f64 = (obs.iter().zip(&xi))
                 .map(|(c, e)| c.re * e.re - c.im * e.im)
                 .sum();
+            let mut y = free + knots.forced(transfer);
             if o.quantity == Quantity::Acceleration {
-                y += direct.iter().zip(&g).map(|(d, g)| (d * g).re).sum::<f64>();
+                y += (direct.iter().zip(force_now))
+                    .map(|(d, g)| (d * g).re)
+                    .sum::<f64>();
             }
             if !y.is_finite() {
                 return Err(SimError::BlowUp {
@@ -350,14 +465,158 @@ pub(crate) fn response(
             out[k - o.from] = y;
         }
     }
-    if !(s.background.is_empty() && s.transients.is_empty()) {
-        let spin = background_speed(profile, grid);
-        let background = super::linear::spectral_response(s, reduced, grid, outputs, spin)?;
-        for (out, b) in series.iter_mut().zip(background) {
-            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+    Ok(series)
+}
+
+/// The speed-locked forces between two knots of a segment started at
+/// `origin` (s): force f is e^{iν(t − origin)} (S + S' (t − T)) from knot
+/// T to the next, S continuous across knots.
+struct Knots {
+    origin: f64,
+    /// The knot's time T and the next's (s).
+    from: f64,
+    until: f64,
+    /// Step (s) and steps taken since T.
+    h: f64,
+    steps: usize,
+    /// Per force: S at T and at the next knot, and S' (1/s).
+    start: Vec<C>,
+    end: Vec<C>,
+    rate: Vec<C>,
+    /// Per force at the current time t: e^{iν(t − origin)}, the force's
+    /// value e^{iν(t − origin)} (S + S' (t − T)) and its slope
+    /// e^{iν(t − origin)} S' (1/s).
+    turn: Vec<C>,
+    value: Vec<C>,
+    slope: Vec<C>,
+}
+
+impl Knots {
+    /// A segment's first knot at `from` (its start, s) with the forces'
+    /// amplitudes g there, the next at `until` with g there (`end`).
+    fn open(stage: &Stage, h: f64, from: f64, start: Vec<C>, until: f64, end: &[C]) -> Knots {
+        let n = start.len();
+        let mut knots = Knots {
+            origin: from,
+            from,
+            until,
+            h,
+            steps: 0,
+            end: Vec::new(),
+            rate: Vec::new(),
+            turn: vec![C::new(1.0, 0.0); n],
+            value: start.clone(),
+            slope: Vec::new(),
+            start,
+        };
+        knots.aim(stage, end);
+        knots
+    }
+
+    /// S at the next knot from the amplitudes g there, S' towards it and
+    /// the slope now.
+    fn aim(&mut self, stage: &Stage, g: &[C]) {
+        let span = self.until - self.from;
+        self.end = (g.iter().zip(&stage.kernels))
+            .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (self.until - self.origin)))
+            .collect();
+        self.rate = (self.end.iter().zip(&self.start))
+            .map(|(e, s)| {
+                if span > 0.0 {
+                    (e - s) / span
+                } else {
+                    C::new(0.0, 0.0)
+                }
+            })
+            .collect();
+        self.slope = (self.turn.iter().zip(&self.rate))
+            .map(|(t, r)| t * r)
+            .collect();
+    }
+
+    /// Moves to the next knot at `from` (= the previous `until`, s), the
+    /// one after at `until` with the amplitudes g there (`end`): the phases
+    /// re-anchored exactly; S continuous unless `restart` gives the
+    /// amplitudes after a kink (where the angular-acceleration force
+    /// jumps). The particular response's jumps, b e^{iν(t − origin)}
+    /// (−ΔS/(iν − λ) + ΔS'/(iν − λ)²), go into the free part ξ.
+    fn next(
+        &mut self,
+        stage: &Stage,
+        xi: &mut [C],
+        (from, restart): (f64, Option<Vec<C>>),
+        (until, end): (f64, &[C]),
+    ) {
+        (self.from, self.until, self.steps) = (from, until, 0);
+        let before = std::mem::take(&mut self.end);
+        self.start = match restart {
+            Some(g) => (g.iter().zip(&stage.kernels))
+                .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (from - self.origin)))
+                .collect(),
+            None => before.clone(),
+        };
+        for ((turn, value), (k, start)) in (self.turn.iter_mut())
+            .zip(self.value.iter_mut())
+            .zip(stage.kernels.iter().zip(&self.start))
+        {
+            *turn = C::from_polar(1.0, k.nu * (from - self.origin));
+            *value = *turn * start;
+        }
+        let old = std::mem::take(&mut self.rate);
+        self.aim(stage, end);
+        for ((((k, new), old), turn), (before, start)) in (stage.kernels.iter())
+            .zip(&self.rate)
+            .zip(&old)
+            .zip(&self.turn)
+            .zip(before.iter().zip(&self.start))
+        {
+            let (step, bend) = (turn * (before - start), turn * (new - old));
+            if step != C::new(0.0, 0.0) {
+                for (x, a) in xi.iter_mut().zip(&k.first) {
+                    *x += a * step;
+                }
+            }
+            if bend != C::new(0.0, 0.0) {
+                for (x, b) in xi.iter_mut().zip(&k.second) {
+                    *x += b * bend;
+                }
+            }
         }
     }
-    Ok(series)
+
+    /// Advances the forces by one step.
+    fn step(&mut self, stage: &Stage) {
+        self.steps += 1;
+        let tau = self.steps as f64 * self.h;
+        for (((k, turn), (value, slope)), (start, rate)) in (stage.kernels.iter())
+            .zip(self.turn.iter_mut())
+            .zip(self.value.iter_mut().zip(self.slope.iter_mut()))
+            .zip(self.start.iter().zip(&self.rate))
+        {
+            *turn *= k.turn;
+            *value = *turn * (start + rate * tau);
+            *slope = *turn * rate;
+        }
+    }
+
+    /// ξ = η − the particular state now.
+    fn free_part(&self, stage: &Stage, eta: Vec<C>) -> Vec<C> {
+        let p = stage.particular(&self.value, &self.slope);
+        eta.into_iter().zip(p).map(|(e, p)| e - p).collect()
+    }
+
+    /// η = ξ + the particular state now.
+    fn total(&self, stage: &Stage, xi: &[C]) -> Vec<C> {
+        let p = stage.particular(&self.value, &self.slope);
+        xi.iter().zip(p).map(|(x, p)| x + p).collect()
+    }
+
+    /// An output's particular response now, Re Σ_f (P_f value_f − Q_f slope_f).
+    fn forced(&self, transfer: &[(C, C)]) -> f64 {
+        (transfer.iter().zip(self.value.iter().zip(&self.slope)))
+            .map(|((p, q), (v, d))| (p * v - q * d).re)
+            .sum()
+    }
 }
 
 /// The inner speed (rad/s) at which the response to the background and
@@ -383,4 +642,65 @@ pub fn background_speed(profile: &SpeedProfile, grid: Grid) -> f64 {
         grid.first_time + (grid.len.max(2) - 1) as f64 * grid.dt,
     );
     (profile.angle(t1) - profile.angle(t0)) / (t1 - t0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::linear::Output;
+
+    /// Knots 1e-4 s apart against a knot at every step (the exact
+    /// integration of a force linear across each step), under a 1 %, 2 Hz
+    /// drift with both unbalances and a 26th-order tone: the response moves
+    /// by less than 1e-6 of its RMS (measured 2.1e-8 on the casing
+    /// accelerations, 4.4e-7 on the rotor displacements; the tone's
+    /// amplitude curvature, 26 Ω̇ ≈ 1.2e3 /s², bounds the force's error by
+    /// |S̈| H²/8 ≈ 1.5e-6 at its peak).
+    #[test]
+    fn knots_apart_equal_a_knot_every_step_under_drift() {
+        let text = std::fs::read_to_string("scenarios/paper_fig09_healthy_k1.6.toml").unwrap();
+        let text = text.replacen(
+            "ratio = 1.6",
+            "ratio = 1.6\n\n[operating.profile]\nkind = \"drift\"\npercent = 1.0\n\
+             bandwidth_hz = 2.0\nseed = 3\n\n[[tones]]\nname = \"stage\"\nnode = 44\n\
+             spool = \"inner\"\norder = 26.0\namplitude = 5.0",
+            1,
+        );
+        let path = std::env::temp_dir().join("rubsim_knots_drift.toml");
+        std::fs::write(&path, text).unwrap();
+        let mut s = Scenario::load(&path).unwrap();
+        s.integration.settle = 0.1;
+        s.integration.duration = 0.5;
+        let reduced = crate::sim::default_basis(&s).unwrap();
+        let plan = crate::sim::StepPlan::for_scenario(&s, 0.0);
+        let grid = Grid {
+            first_time: plan.start + plan.time_step,
+            dt: plan.time_step,
+            len: plan.steps,
+        };
+        let tolerance = s.integration.speed_tolerance() * 300.0;
+        let cut = segments(&s.speeds().inner, grid, tolerance);
+        assert!(cut.len() > 5, "{} segments", cut.len());
+        let phi = reduced.basis();
+        let outputs: Vec<Output> = (s.outputs.iter())
+            .map(|p| Output {
+                row: (0..reduced.size()).map(|j| phi[(p.dof(), j)]).collect(),
+                quantity: p.quantity,
+                from: 0,
+            })
+            .collect();
+        let apart = (KNOT_SPACING_S / grid.dt).floor() as usize;
+        assert!(apart >= 4, "{apart} steps between knots");
+        let run = |knot_steps| locked_response(&s, &reduced, grid, &outputs, &cut, knot_steps);
+        let (every, knotted) = (run(1).unwrap(), run(apart).unwrap());
+        for (a, b) in every.iter().zip(&knotted) {
+            let rms = |x: &mut dyn Iterator<Item = f64>| {
+                let v: Vec<f64> = x.collect();
+                (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
+            };
+            let scale = rms(&mut a.iter().copied());
+            let diff = rms(&mut a.iter().zip(b).map(|(x, y)| x - y));
+            assert!(diff < 1e-6 * scale, "{diff:e} of {scale:e}");
+        }
+    }
 }

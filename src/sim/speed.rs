@@ -156,6 +156,23 @@ impl SpeedProfile {
         matches!(self, SpeedProfile::Constant(_))
     }
 
+    /// Times (s) where the acceleration jumps: a table's points (none for
+    /// a constant speed or a drift, whose acceleration is smooth).
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let ramp = SpeedProfile::table(vec![(0.5, 100.0), (2.0, 200.0)]);
+    /// assert_eq!(ramp.kinks().collect::<Vec<_>>(), [0.5, 2.0]);
+    /// assert_eq!(SpeedProfile::Constant(100.0).kinks().count(), 0);
+    /// ```
+    pub fn kinks(&self) -> impl Iterator<Item = f64> + '_ {
+        let points = match self {
+            SpeedProfile::Table { points, .. } => points.as_slice(),
+            _ => &[],
+        };
+        points.iter().map(|p| p.0)
+    }
+
     /// The table segment holding t: `None` before the first point, else
     /// the index of the point at or before t.
     fn segment(points: &[(f64, f64)], t: f64) -> Option<usize> {
@@ -187,19 +204,42 @@ impl SpeedProfile {
     pub fn acceleration(&self, t: f64) -> f64 {
         match self {
             SpeedProfile::Constant(_) => 0.0,
-            SpeedProfile::Table { points, .. } => match Self::segment(points, t) {
-                Some(k) if k + 1 < points.len() => {
-                    let ((ta, wa), (tb, wb)) = (points[k], points[k + 1]);
-                    (wb - wa) / (tb - ta)
-                }
-                _ => 0.0,
-            },
+            SpeedProfile::Table { points, .. } => Self::rate(points, Self::segment(points, t)),
             SpeedProfile::Drift { mean, waves } => {
                 -mean
                     * (waves.iter())
                         .map(|w| w.amplitude * w.omega * (w.omega * t + w.phase).sin())
                         .sum::<f64>()
             }
+        }
+    }
+
+    /// Ω̇ just before t (rad/s²): at a table point, the rate of the segment
+    /// ending there (where [`Self::acceleration`] gives the one after).
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let ramp = SpeedProfile::table(vec![(0.0, 100.0), (2.0, 200.0)]);
+    /// assert_eq!((ramp.acceleration_before(2.0), ramp.acceleration(2.0)), (50.0, 0.0));
+    /// ```
+    pub fn acceleration_before(&self, t: f64) -> f64 {
+        match self {
+            SpeedProfile::Table { points, .. } => {
+                Self::rate(points, points.iter().rposition(|p| p.0 < t))
+            }
+            _ => self.acceleration(t),
+        }
+    }
+
+    /// The rate (rad/s²) of table segment `k` (from point k to k + 1); 0
+    /// before the first point and after the last.
+    fn rate(points: &[(f64, f64)], k: Option<usize>) -> f64 {
+        match k {
+            Some(k) if k + 1 < points.len() => {
+                let ((ta, wa), (tb, wb)) = (points[k], points[k + 1]);
+                (wb - wa) / (tb - ta)
+            }
+            _ => 0.0,
         }
     }
 
