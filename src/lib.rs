@@ -14,6 +14,7 @@ pub mod modal;
 pub mod model;
 pub mod plot;
 pub mod record;
+pub mod reproduce;
 pub mod rub;
 pub mod sensor;
 pub mod sim;

@@ -7,6 +7,7 @@ mod generate;
 mod inspect;
 mod modes;
 mod record;
+mod reproduce;
 mod simulate;
 mod values;
 mod waterfall;
@@ -50,6 +51,8 @@ enum Command {
     Merge(generate::MergeArgs),
     /// Timing benchmarks (figures for BENCHMARKS.md).
     Bench(bench::Args),
+    /// Every case of the paper's Section 3: report.md, numbers.json, figures.
+    Reproduce(reproduce::Args),
 }
 
 impl Cli {
@@ -66,6 +69,7 @@ impl Cli {
             Command::Generate(a) => generate::generate_cmd(a),
             Command::Merge(a) => generate::merge_cmd(a),
             Command::Bench(a) => bench::run(a),
+            Command::Reproduce(a) => reproduce::run(a),
         }
     }
 }

@@ -178,8 +178,10 @@ pub fn run(a: Args) -> anyhow::Result<()> {
             title: format!("{}: acceleration spectra", response.scenario),
             unit: "m/s^2".into(),
             series: spectra,
-            full: (0.0, a.max_freq),
-            zoom: (zoom_lo, zoom_hi),
+            panels: vec![
+                ("full range".into(), (0.0, a.max_freq)),
+                ("zoom".into(), (zoom_lo, zoom_hi)),
+            ],
         },
     )?;
     save(&out("waveform.png"), &waveform(&response, 0.2))?;

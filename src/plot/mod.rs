@@ -5,10 +5,13 @@
 
 mod campbell;
 mod response;
+pub mod ticks;
+mod trend;
 pub mod waterfall;
 
 pub use campbell::CampbellFigure;
 pub use response::{LineFigure, Series, SpectrumFigure};
+pub use trend::{TrendFigure, TrendSeries};
 pub use waterfall::{WaterfallFigure, WaterfallInput};
 
 use std::path::Path;

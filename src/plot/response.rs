@@ -5,13 +5,19 @@ use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
+use super::ticks::plain;
 use super::{Figure, drawing};
 
-const COLORS: [RGBColor; 4] = [
+/// Series colours, in order (cycled beyond the last).
+pub(super) const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
 ];
 
 /// A named series (x, y) for a line plot.
@@ -78,8 +84,8 @@ impl Figure for LineFigure {
             .y_desc(&self.y_label)
             .axis_desc_style(("sans-serif", 18))
             .label_style(("sans-serif", 14))
-            .x_label_formatter(&|x| format!("{x:.3e}"))
-            .y_label_formatter(&|y| format!("{y:.2e}"))
+            .x_label_formatter(&|x| plain(*x, x1 - x0))
+            .y_label_formatter(&|y| plain(*y, y1 - y0))
             .draw()
             .map_err(drawing)?;
         for (i, s) in self.series.iter().enumerate() {
@@ -98,24 +104,21 @@ pub struct SpectrumFigure {
     pub unit: String,
     /// (label, frequency (Hz), amplitude) per series.
     pub series: Vec<(String, Vec<(f64, f64)>)>,
-    /// Full range (Hz).
-    pub full: (f64, f64),
-    /// Zoom range (Hz).
-    pub zoom: (f64, f64),
+    /// Panels, top to bottom: (caption, frequency range (Hz)), e.g. the
+    /// full range and a zoom.
+    pub panels: Vec<(String, (f64, f64))>,
 }
 
 impl Figure for SpectrumFigure {
     fn size(&self) -> (u32, u32) {
-        (1200, 1000)
+        (1200, 500 * self.panels.len().max(1) as u32)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()> {
         root.fill(&WHITE).map_err(drawing)?;
-        let (top, bottom) = root.split_vertically(500);
-        for (area, (f0, f1), what) in [
-            (&top, self.full, "full range"),
-            (&bottom, self.zoom, "zoom"),
-        ] {
+        let areas = root.split_evenly((self.panels.len().max(1), 1));
+        for (area, (what, (f0, f1))) in areas.iter().zip(&self.panels) {
+            let (f0, f1) = (*f0, *f1);
             let db = |a: f64| 20.0 * a.max(1e-300).log10();
             let in_range: Vec<Vec<(f64, f64)>> = self
                 .series
