@@ -8,9 +8,9 @@
 ///
 /// ```
 /// use rubsim::plot::ticks::plain;
-/// assert_eq!(plain(1.95, 0.1), "1.950");
+/// assert_eq!(plain(1.95, 0.1), "1.95");
 /// assert_eq!(plain(1200.0, 1200.0), "1200");
-/// assert_eq!(plain(-0.0001, 0.04), "0.0000");
+/// assert_eq!(plain(-0.0001, 0.04), "0.000");
 /// ```
 pub fn plain(value: f64, span: f64) -> String {
     let step = (span.abs() / 10.0).max(f64::MIN_POSITIVE);

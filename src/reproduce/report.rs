@@ -19,11 +19,30 @@ pub const REPORT: &str = "report.md";
 pub const NUMBERS: &str = "numbers.json";
 
 impl Reproduction {
-    /// Every number of every claim, by key (sorted).
+    /// The summary counts the report opens with: claims, then verdicts.
+    pub fn summary(&self) -> [(&'static str, usize); 5] {
+        let claims: Vec<_> = self.sections.iter().flat_map(|s| &s.claims).collect();
+        let count = |f: fn(&Verdict) -> bool| claims.iter().filter(|c| f(&c.verdict)).count();
+        [
+            ("summary.claims", claims.len()),
+            ("summary.reproduced", count(|v| *v == Verdict::Reproduced)),
+            (
+                "summary.reproduced_within",
+                count(|v| matches!(v, Verdict::ReproducedWithin { .. })),
+            ),
+            ("summary.in_part", count(|v| *v == Verdict::InPart)),
+            ("summary.deviation", count(|v| *v == Verdict::Deviation)),
+        ]
+    }
+
+    /// Every number the report prints, by key (sorted): the summary
+    /// counts and every number of every claim.
     pub fn numbers(&self) -> BTreeMap<String, f64> {
+        let summary = self.summary().map(|(k, n)| (k.to_string(), n as f64));
         (self.sections.iter().flat_map(|s| &s.claims))
             .flat_map(|c| &c.numbers)
             .map(|n| (n.key.clone(), n.value))
+            .chain(summary)
             .collect()
     }
 
@@ -53,12 +72,12 @@ impl Reproduction {
     /// `report.md`.
     pub fn markdown(&self) -> String {
         let mut md = String::new();
-        let claims: Vec<_> = self.sections.iter().flat_map(|s| &s.claims).collect();
-        let count = |f: fn(&Verdict) -> bool| claims.iter().filter(|c| f(&c.verdict)).count();
+        let [claims, reproduced, within, in_part, deviation] = self.summary().map(|(_, n)| n);
         let _ = writeln!(
             md,
             "# Reproduction of Wang et al. (2019), Section 3\n\n\
-             Wang, Liu, Jiang and Behdinan, *Dual-rotor-blade-casing rubbing*, Mechanical \
+             Wang, Liu, Jiang and Behdinan, *Casing vibration response prediction of \
+             dual-rotor-blade-casing system with blade-casing rubbing*, Mechanical \
              Systems and Signal Processing 118 (2019) 61–77: every claim of its Section 3 \
              (Table 2, the critical speeds of Fig. 8, Figs. 9–17, Table 3) beside rubsim's \
              number or figure, with a verdict. Written by `rubsim reproduce --out \
@@ -69,12 +88,19 @@ impl Reproduction {
              (a value of the paper, matched to X %), **reproduced in part** (the reason says \
              what does not hold), **deviation** (it does not hold; the reason says why).\n\n\
              Summary: {} claims; {} reproduced, {} reproduced within a stated error, {} in \
-             part, {} deviations.\n",
-            claims.len(),
-            count(|v| *v == Verdict::Reproduced),
-            count(|v| matches!(v, Verdict::ReproducedWithin { .. })),
-            count(|v| *v == Verdict::InPart),
-            count(|v| *v == Verdict::Deviation),
+             part, {} deviations.\n\n\
+             Choices where the paper is silent: Fig. 8's speed ratio κ = 1.6 (its main case); \
+             the five casing nodes of Fig. 12 (42, 44, 50, 60, 62: the casing's bearing and \
+             mount nodes); the enlargements A and B of Figs. 11 and 15 (0–160 Hz, holding \
+             every combination of Table 3, and 200–280 Hz around 240 Hz); the waveforms over \
+             1.9–2.0 s of the run as the paper's figures show, the orbits over 1.5–2.0 s; the \
+             whirl lines from runs started at rest (a run started on the steady orbit has \
+             none); what counts as a line (a local maximum 6 dB above the median within \
+             ±10 Hz, that floor held at least 200 dB below the spectrum's largest line, below \
+             which only rounding residue lies); for Fig. 17, the inner rotor's Rayleigh \
+             damping doubled (the paper gives no damping values; the default diverges at \
+             kc = 2e8 N/m^1.5, reported as a deviation).\n",
+            claims, reproduced, within, in_part, deviation
         );
         for s in &self.sections {
             let _ = writeln!(md, "## {}\n", s.title);
