@@ -81,14 +81,13 @@ fn runs(ratio: f64) -> anyhow::Result<Runs> {
         })?,
     ];
     let settle_s = scenarios[0].integration.settle;
-    let mut out: Vec<Response> = scenarios
+    let out: Vec<Response> = scenarios
         .par_iter()
         .map(cases::run_ok)
         .collect::<anyhow::Result<_>>()?;
-    let rub_rest = out.pop().unwrap_or_else(|| unreachable!());
-    let healthy_rest = out.pop().unwrap_or_else(|| unreachable!());
-    let rub = out.pop().unwrap_or_else(|| unreachable!());
-    let healthy = out.pop().unwrap_or_else(|| unreachable!());
+    let [healthy, rub, healthy_rest, rub_rest]: [Response; 4] = out
+        .try_into()
+        .map_err(|_| anyhow::anyhow!("four runs expected"))?;
     Ok(Runs {
         ratio,
         settle_s,
@@ -514,9 +513,9 @@ fn spectrum_claims(r: &Runs, figs: &Figs, modes: &[Mode]) -> anyhow::Result<Vec<
             verdict,
             if verdict == Verdict::InPart {
                 "240 Hz leads its neighbourhood, but the strongest casing line is an N·f1 \
-                 harmonic next to the casing-on-mounts mode near 1.13 kHz: the ~0.2 ms contact \
-                 pulses are flat to kHz and the casing acceleration weights them by ω² \
-                 (docs/model.md, mount 2)"
+                 harmonic next to a lightly damped casing-on-mounts mode: the short contact \
+                 pulses have harmonics flat to kHz, and the casing acceleration weights them by \
+                 ω² (docs/model.md, engine mount 2: where mount 2 sits decides which harmonic)"
             } else {
                 ""
             },

@@ -141,7 +141,7 @@ pub fn section() -> anyhow::Result<Section> {
             "with the inner rotor's Rayleigh damping doubled (`damping_scale = 2.0`), the \
              friction-driven whirl at kc = 2e8 is damped and the sweep completes",
         )
-        .figures(&["fig17_trend.png", "fig17_node4_waveforms.png"]);
+        .figures(&["fig17_trend.png", "fig17c_waveforms.png"]);
 
     // Impulses, node 44's change, the 240 Hz line, more components.
     let crest = |r: &Response, c: &str| measure::time_features(r, c).map(|f| f.crest_factor);
@@ -224,7 +224,11 @@ pub fn section() -> anyhow::Result<Section> {
             Verdict::holds(rising(&c4)),
             "crest factor (peak/RMS) of node 4's y acceleration, inner rotor's damping × 2",
         )
-        .figures(&["fig17_node4_waveforms.png"]);
+        .figures(&[
+            "fig17a_waveforms.png",
+            "fig17b_waveforms.png",
+            "fig17c_waveforms.png",
+        ]);
     let casing = casing
         .number(
             "change_node4",
@@ -238,7 +242,7 @@ pub fn section() -> anyhow::Result<Section> {
             Verdict::holds(change(&c44).abs() < change(&c4).abs()),
             "relative change of the crest factor from kc = 5e6 to 2e8",
         )
-        .figures(&["fig17_node44_waveforms.png"]);
+        .figures(&["fig17a_waveforms.png", "fig17c_waveforms.png"]);
     let line240 = line240
         .verdict(Verdict::holds(all240), "node 44, inner rotor's damping × 2")
         .figures(&["fig17_spectra.png"]);
@@ -296,20 +300,30 @@ fn figures_of(
     let mn = |v: &[(f64, f64, f64)], pick: fn(&(f64, f64, f64)) -> f64| -> Vec<(f64, f64)> {
         v.iter().map(|p| (p.0 * 1e-6, pick(p))).collect()
     };
-    Ok(vec![
-        (
-            "fig17_node4_waveforms.png".into(),
-            "Fig. 17: node 4 y acceleration for the three kc (inner rotor's damping × 2)".into(),
-            figures::waveforms("Fig. 17: node 4, inner rotor's damping × 2", &traces(ROTOR))?,
-        ),
-        (
-            "fig17_node44_waveforms.png".into(),
-            "Fig. 17: node 44 y acceleration for the three kc (inner rotor's damping × 2)".into(),
+    let mut figures = Vec::new();
+    for ((label, r), panel) in labels.iter().zip(done).zip(["a", "b", "c"]) {
+        let traces: Vec<Trace> = [(ROTOR, "node 4"), (CASING, "node 44")]
+            .iter()
+            .map(|(channel, node)| Trace {
+                response: r,
+                channel,
+                label: node.to_string(),
+                settle_s: settle,
+            })
+            .collect();
+        figures.push((
+            format!("fig17{panel}_waveforms.png"),
+            format!(
+                "Fig. 17({panel}): kc = {label} N/m^1.5, y acceleration of node 4 and node 44, \
+                 1.9–2.0 s (inner rotor's damping × 2)"
+            ),
             figures::waveforms(
-                "Fig. 17: node 44, inner rotor's damping × 2",
-                &traces(CASING),
+                &format!("Fig. 17({panel}): kc = {label} N/m^1.5, inner rotor's damping × 2"),
+                &traces,
             )?,
-        ),
+        ));
+    }
+    figures.extend([
         (
             "fig17_spectra.png".into(),
             "Fig. 17: node 44 spectra for the three kc (inner rotor's damping × 2)".into(),
@@ -339,5 +353,6 @@ fn figures_of(
                 ],
             ),
         ),
-    ])
+    ]);
+    Ok(figures)
 }
