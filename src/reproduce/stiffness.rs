@@ -98,7 +98,8 @@ pub fn section() -> anyhow::Result<Section> {
             format!(
                 "kc = {label} with μ = 0.3 drives a friction-induced whirl that grows without \
                  bound (t from the start of the recording, after 1 s of settling); the paper \
-                 gives no damping values"
+                 gives no damping values, and numerical damping does not remove it \
+                 (generalised-α with ρ∞ = 0 diverges too: docs/simulation.md)"
             ),
         ),
         None => claim.verdict(Verdict::holds(true), ""),
