@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Figure, drawing};
+use super::{Figure, drawing, light_legend};
 use crate::modal::{Campbell, Excitation, Whirl};
 use crate::units::hz_from_rpm;
 
@@ -127,14 +127,6 @@ impl Figure for CampbellFigure<'_> {
                 )
             }))
             .map_err(drawing)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 16))
-            .draw()
-            .map_err(drawing)?;
-        Ok(())
+        light_legend(&mut chart, SeriesLabelPosition::UpperLeft, 16)
     }
 }

@@ -6,7 +6,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::ticks::plain;
-use super::{Figure, drawing};
+use super::{Figure, drawing, light_legend};
 
 /// Series colours, in order (cycled beyond the last).
 pub(super) const COLORS: [RGBColor; 8] = [
@@ -92,7 +92,7 @@ impl Figure for LineFigure {
             let color = COLORS[i % COLORS.len()];
             line(&mut chart, s.points.iter().copied(), &s.label, color)?;
         }
-        legend(&mut chart, 14)
+        light_legend(&mut chart, SeriesLabelPosition::UpperRight, 14)
     }
 }
 
@@ -162,7 +162,7 @@ impl Figure for SpectrumFigure {
                     color,
                 )?;
             }
-            legend(&mut chart, 13)?;
+            light_legend(&mut chart, SeriesLabelPosition::UpperRight, 13)?;
         }
         Ok(())
     }
@@ -184,16 +184,4 @@ fn line<'a, DB: DrawingBackend + 'a>(
         .label(label)
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
     Ok(())
-}
-
-/// The legend box, upper right, in a font of `size` px.
-fn legend<'a, DB: DrawingBackend + 'a>(chart: &mut Chart<'a, DB>, size: u32) -> anyhow::Result<()> {
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", size))
-        .draw()
-        .map_err(drawing)
 }

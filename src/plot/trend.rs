@@ -11,7 +11,7 @@ use plotters::prelude::*;
 
 use super::response::COLORS;
 use super::ticks::plain;
-use super::{Figure, drawing};
+use super::{Figure, drawing, light_legend};
 
 /// One measured series of a trend.
 pub struct TrendSeries {
@@ -109,14 +109,7 @@ impl TrendFigure {
                 .draw_series(s.points.iter().map(|&p| Circle::new(p, 5, color.filled())))
                 .map_err(drawing)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(drawing)
+        light_legend(&mut chart, SeriesLabelPosition::UpperLeft, 14)
     }
 }
 

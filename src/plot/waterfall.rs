@@ -12,7 +12,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{Figure, drawing};
+use super::{Figure, drawing, light_legend};
 use crate::features::order_tracking::{AngleSignal, ShaftAngle};
 use crate::features::waterfall::{OrderMap, Spectrogram, slice_length_s};
 
@@ -415,14 +415,7 @@ impl WaterfallFigure {
                     PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 15))
-            .draw()
-            .map_err(drawing)
+        light_legend(&mut chart, SeriesLabelPosition::LowerRight, 15)
     }
 
     fn draw_orders<DB: DrawingBackend>(

@@ -55,6 +55,18 @@ pub fn section() -> anyhow::Result<Section> {
         })
         .collect::<anyhow::Result<_>>()?;
     let rms = |r: &Response, c: &str| measure::time_features(r, c).map(|f| f.rms);
+    // A kc's RMS of node 4 and node 44 (m/s²) on a claim.
+    let with_rms = |claim: Claim, label: &str, a4: f64, a44: f64| {
+        claim
+            .number(
+                &format!("rms_node4_{label}"),
+                &format!("kc = {label}: RMS node 4"),
+                a4,
+                "m/s²",
+                2,
+            )
+            .number(&format!("rms_node44_{label}"), "node 44", a44, "m/s²", 2)
+    };
 
     // Default damping: the RMS of the runs that complete, the blow-up time.
     let mut claim = Claim::new(
@@ -70,15 +82,7 @@ pub fn section() -> anyhow::Result<Section> {
             Outcome::Done(r) => {
                 let (a4, a44) = (rms(r, ROTOR)?, rms(r, CASING)?);
                 default_rms.push((kc(label), a4, a44));
-                claim = claim
-                    .number(
-                        &format!("rms_node4_{label}"),
-                        &format!("kc = {label}: RMS node 4"),
-                        a4,
-                        "m/s²",
-                        2,
-                    )
-                    .number(&format!("rms_node44_{label}"), "node 44", a44, "m/s²", 2);
+                claim = with_rms(claim, label, a4, a44);
             }
             Outcome::BlowUp(t) => {
                 blow_up.get_or_insert(*label);
@@ -118,22 +122,13 @@ pub fn section() -> anyhow::Result<Section> {
         let (a4, a44) = (rms(r, ROTOR)?, rms(r, CASING)?);
         let force = r.events.iter().map(|e| e.peak_force_n).fold(0.0, f64::max);
         cal.push((kc(label), a4, a44));
-        claim = claim
-            .number(
-                &format!("rms_node4_{label}"),
-                &format!("kc = {label}: RMS node 4"),
-                a4,
-                "m/s²",
-                2,
-            )
-            .number(&format!("rms_node44_{label}"), "node 44", a44, "m/s²", 2)
-            .number(
-                &format!("peak_force_{label}"),
-                "peak rub force",
-                force,
-                "N",
-                0,
-            );
+        claim = with_rms(claim, label, a4, a44).number(
+            &format!("peak_force_{label}"),
+            "peak rub force",
+            force,
+            "N",
+            0,
+        );
     }
     let grows = cal.windows(2).all(|w| w[1].1 > w[0].1 && w[1].2 > w[0].2);
     let calibrated_claim = claim
