@@ -433,3 +433,40 @@ fn in_a_rub_run_up_every_blade_passage_through_the_dent_is_one_contact() {
     println!("impact line at order {:.4}", line.order);
     assert!((line.order - blades).abs() < 0.05, "{}", line.order);
 }
+
+/// A run-up that ramps from its first instant starts on its orbit: the
+/// first segment's modes sit at the segment's mean speed, and a steady state
+/// taken in them (not at the start speed) started `runup_healthy` off its
+/// orbit by a transient first order in the speed tolerance that rings for
+/// seconds. Over the first 0.5 s at a 2048 Hz output (a 26-mode basis) the
+/// rotor displacement at the default tolerance against 1/16 of it: 7.1e-3
+/// of the RMS so, 6.1e-5 with the start state taken at the start speed
+/// (bound 2e-3).
+#[test]
+fn a_run_up_starts_on_its_orbit() {
+    let mut s = scenario("runup_healthy.toml", 0.0, 0.5, "");
+    s.integration.output_rate_hz = 2048.0;
+    let reduced = rubsim::sim::default_basis(&s).unwrap();
+    let run = |tolerance: f64| {
+        let mut s = s.clone();
+        s.integration.speed_tolerance = Some(tolerance);
+        rubsim::sim::run_reduced(&s, &reduced, 0.0, false)
+            .unwrap()
+            .probes
+    };
+    let default = rubsim::sim::scenario::DEFAULT_SPEED_TOLERANCE;
+    let (coarse, fine) = (run(default), run(default / 16.0));
+    for (o, (x, y)) in s.outputs.iter().zip(coarse.iter().zip(&fine)) {
+        if o.quantity != rubsim::sim::scenario::Quantity::Displacement {
+            continue;
+        }
+        let rms = (y.iter().map(|v| v * v).sum::<f64>() / y.len() as f64).sqrt();
+        let worst = (x.iter().zip(y)).fold(0.0_f64, |m, (p, q)| m.max((p - q).abs()));
+        println!(
+            "{}: largest difference {:.3e} of the RMS",
+            o.name(),
+            worst / rms
+        );
+        assert!(worst < 2e-3 * rms, "{}: {:.3e}", o.name(), worst / rms);
+    }
+}

@@ -230,23 +230,6 @@ impl Stage {
         })
     }
 
-    /// The steady modal state under forces of complex amplitudes `g` at
-    /// frequencies ν (rad/s): η_k = Σ b_k G / (iν − λ_k).
-    fn steady(&self, forces: &[(Vec<f64>, Vec<f64>)], g: &[C], nus: &[f64]) -> Vec<C> {
-        let lambda = self.modes.eigenvalues();
-        let mut eta = vec![C::new(0.0, 0.0); lambda.len()];
-        for (((re, im), g), nu) in forces.iter().zip(g).zip(nus) {
-            let (pr, pi) = (
-                self.modes.participation_of(re),
-                self.modes.participation_of(im),
-            );
-            for (k, l) in lambda.iter().enumerate() {
-                eta[k] += (pr[k] + C::new(0.0, 1.0) * pi[k]) * g / (C::new(0.0, *nu) - l);
-            }
-        }
-        eta
-    }
-
     /// The particular modal state of the forces whose current values are
     /// `value` (e^{iντ} S) and slopes `slope` (e^{iντ} S', 1/s).
     fn particular(&self, value: &[C], slope: &[C]) -> Vec<C> {
@@ -400,11 +383,13 @@ fn locked_response(
         time(knot_end),
         &amplitudes_before(knot_end),
     );
-    let nus: Vec<f64> = (locked.iter())
-        .map(|l| l.order * profile.speed(start))
-        .collect();
     let eta = match s.integration.initial_state {
-        InitialState::Steady => stage.steady(&forces, &knots.value, &nus),
+        InitialState::Steady => steady_start(
+            (&stage, segments[0].speed),
+            &knots,
+            profile.speed(start),
+            &stage_at,
+        )?,
         InitialState::Rest => vec![C::new(0.0, 0.0); stage.decay.len()],
     };
     let mut xi = knots.free_part(&stage, eta);
@@ -466,6 +451,34 @@ fn locked_response(
         }
     }
     Ok(series)
+}
+
+/// The modal state, in the first segment's modes (`stage` at `speed`,
+/// rad/s; its knots `knots`), of the steady orbit at the run's start speed
+/// `spin` (rad/s): the particular response of the start's forces and slopes
+/// in the modes at `spin` itself, carried into the segment's. (The
+/// segment's modes sit at its mean speed: a steady state taken in them
+/// started a run-up off its orbit by a transient first order in the speed
+/// tolerance, which a lightly damped mode carries for seconds.)
+fn steady_start(
+    (stage, speed): (&Stage, f64),
+    knots: &Knots,
+    spin: f64,
+    stage_at: &impl Fn(f64) -> Result<Stage, SimError>,
+) -> Result<Vec<C>, SimError> {
+    if spin == speed {
+        return Ok(stage.particular(&knots.value, &knots.slope));
+    }
+    let at_start = stage_at(spin)?;
+    // The same forces written about the start speed's frequencies: the
+    // value unchanged at the start (the phase origin), the slope
+    // S' + i(ν_s − ν₀) S.
+    let slope: Vec<C> = (knots.slope.iter().zip(&knots.value))
+        .zip(stage.kernels.iter().zip(&at_start.kernels))
+        .map(|((d, v), (seg, start))| d + C::new(0.0, seg.nu - start.nu) * v)
+        .collect();
+    let eta = at_start.particular(&knots.value, &slope);
+    Ok(at_start.carry(stage, &eta))
 }
 
 /// The speed-locked forces between two knots of a segment started at
