@@ -193,12 +193,7 @@ pub fn response(
     if s.integration.initial_state == InitialState::Rest {
         add_free_response(s, reduced, grid, outputs, &mut series, &steady)?;
     }
-    if !(s.background.is_empty() && s.transients.is_empty()) {
-        let spectral = spectral_response(s, reduced, grid, outputs, s.spin)?;
-        for (out, b) in series.iter_mut().zip(spectral) {
-            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
-        }
-    }
+    add_spectral_response(s, reduced, grid, outputs, s.spin, &mut series)?;
     Ok(series)
 }
 
@@ -279,6 +274,26 @@ fn smooth_length(n: usize) -> usize {
             k == 1
         })
         .expect("smooth numbers are unbounded")
+}
+
+/// Adds the response to the background and transient forces, if any, at
+/// inner speed `spin` (rad/s) ([`spectral_response`]) to `series`.
+pub(crate) fn add_spectral_response(
+    s: &Scenario,
+    reduced: &ReducedSystem,
+    grid: Grid,
+    outputs: &[Output],
+    spin: f64,
+    series: &mut [Vec<f64>],
+) -> Result<(), SimError> {
+    if s.background.is_empty() && s.transients.is_empty() {
+        return Ok(());
+    }
+    let spectral = spectral_response(s, reduced, grid, outputs, spin)?;
+    for (out, b) in series.iter_mut().zip(spectral) {
+        out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+    }
+    Ok(())
 }
 
 /// The response to the background and transient forces: drawn (or

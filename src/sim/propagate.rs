@@ -272,13 +272,8 @@ pub(crate) fn response(
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let knot_steps = ((KNOT_SPACING_S / grid.dt).floor() as usize).max(1);
     let mut series = locked_response(s, reduced, grid, outputs, segments, knot_steps)?;
-    if !(s.background.is_empty() && s.transients.is_empty()) {
-        let spin = background_speed(&s.speeds().inner, grid);
-        let background = super::linear::spectral_response(s, reduced, grid, outputs, spin)?;
-        for (out, b) in series.iter_mut().zip(background) {
-            out.iter_mut().zip(b).for_each(|(x, y)| *x += y);
-        }
-    }
+    let spin = background_speed(&s.speeds().inner, grid);
+    super::linear::add_spectral_response(s, reduced, grid, outputs, spin, &mut series)?;
     Ok(series)
 }
 
@@ -328,10 +323,9 @@ fn locked_response(
                 .collect()
         })
         .collect();
-    let amplitudes = |t: f64| -> Vec<C> {
-        let state = profile.state(t);
-        locked.iter().map(|l| l.amplitude(state)).collect()
-    };
+    let amplitudes_of =
+        |state: (f64, f64, f64)| -> Vec<C> { locked.iter().map(|l| l.amplitude(state)).collect() };
+    let amplitudes = |t: f64| amplitudes_of(profile.state(t));
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
@@ -347,7 +341,9 @@ fn locked_response(
     let kink_at: Vec<(usize, f64)> = (profile.kinks())
         .map(|tk| (((tk - start) / h - 1e-6).ceil().max(0.0) as usize, tk))
         .collect();
+    // Non-decreasing: a table's points are.
     let kinks: Vec<usize> = kink_at.iter().map(|k| k.0).collect();
+    let is_kink = |k: usize| kinks.binary_search(&k).is_ok();
     // The time (s) forces are read at for step start `k`: a kink's own
     // time when `k` is on it, so its side is taken from the profile's
     // exact point, not from the grid's rounding.
@@ -359,17 +355,16 @@ fn locked_response(
     };
     // The knot after step-start `k` in segment `segment`.
     let next_knot = |k: usize, segment: usize| {
-        let kink = kinks.iter().copied().filter(|&b| b > k).min();
+        let kink = kinks.get(kinks.partition_point(|&b| b <= k)).copied();
         let regular = (k + knot_steps).min(segment_end(segment));
         kink.map_or(regular, |b| b.min(regular))
     };
     // The forces' amplitudes at a knot's end: just before it at a kink.
     let amplitudes_before = |k: usize| -> Vec<C> {
         let t = read_time(k);
-        if kinks.contains(&k) {
+        if is_kink(k) {
             let (angle, speed, _) = profile.state(t);
-            let state = (angle, speed, profile.acceleration_before(t));
-            locked.iter().map(|l| l.amplitude(state)).collect()
+            amplitudes_of((angle, speed, profile.acceleration_before(t)))
         } else {
             amplitudes(t)
         }
@@ -407,7 +402,7 @@ fn locked_response(
             knots = Knots::open(&stage, h, t_start, g, time(knot_end), &end);
             xi = knots.free_part(&stage, eta);
         } else if k == knot_end {
-            let restart = kinks.contains(&k).then(|| amplitudes(read_time(k)));
+            let restart = is_kink(k).then(|| amplitudes(read_time(k)));
             knot_end = next_knot(k, segment);
             let end = amplitudes_before(knot_end);
             knots.next(&stage, &mut xi, (t_start, restart), (time(knot_end), &end));
@@ -420,9 +415,7 @@ fn locked_response(
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
         // continuous there, only the direct part of an acceleration jumps.
-        let after_kink = kinks
-            .contains(&(k + 1))
-            .then(|| amplitudes(read_time(k + 1)));
+        let after_kink = is_kink(k + 1).then(|| amplitudes(read_time(k + 1)));
         let force_now = after_kink.as_deref().unwrap_or(&knots.value);
         for (((o, obs), out), (transfer, direct)) in (outputs.iter().zip(&stage.observation))
             .zip(series.iter_mut())
@@ -526,13 +519,18 @@ impl Knots {
         knots
     }
 
+    /// S = g e^{−iν(t − origin)} at `t` (s) from the forces' amplitudes g there.
+    fn slow(&self, stage: &Stage, g: &[C], t: f64) -> Vec<C> {
+        (g.iter().zip(&stage.kernels))
+            .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (t - self.origin)))
+            .collect()
+    }
+
     /// S at the next knot from the amplitudes g there, S' towards it and
     /// the slope now.
     fn aim(&mut self, stage: &Stage, g: &[C]) {
         let span = self.until - self.from;
-        self.end = (g.iter().zip(&stage.kernels))
-            .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (self.until - self.origin)))
-            .collect();
+        self.end = self.slow(stage, g, self.until);
         self.rate = (self.end.iter().zip(&self.start))
             .map(|(e, s)| {
                 if span > 0.0 {
@@ -563,9 +561,7 @@ impl Knots {
         (self.from, self.until, self.steps) = (from, until, 0);
         let before = std::mem::take(&mut self.end);
         self.start = match restart {
-            Some(g) => (g.iter().zip(&stage.kernels))
-                .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (from - self.origin)))
-                .collect(),
+            Some(g) => self.slow(stage, &g, from),
             None => before.clone(),
         };
         for ((turn, value), (k, start)) in (self.turn.iter_mut())
@@ -706,13 +702,10 @@ mod tests {
         assert!(apart >= 4, "{apart} steps between knots");
         let run = |knot_steps| locked_response(&s, &reduced, grid, &outputs, &cut, knot_steps);
         let (every, knotted) = (run(1).unwrap(), run(apart).unwrap());
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
         for (a, b) in every.iter().zip(&knotted) {
-            let rms = |x: &mut dyn Iterator<Item = f64>| {
-                let v: Vec<f64> = x.collect();
-                (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt()
-            };
-            let scale = rms(&mut a.iter().copied());
-            let diff = rms(&mut a.iter().zip(b).map(|(x, y)| x - y));
+            let difference: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+            let (scale, diff) = (rms(a), rms(&difference));
             assert!(diff < 1e-6 * scale, "{diff:e} of {scale:e}");
         }
     }
