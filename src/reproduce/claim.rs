@@ -56,6 +56,12 @@ impl Verdict {
     }
 }
 
+/// How far `value` is from `reference`, in % of it: an error against the
+/// paper's number, or a growth over a sweep.
+pub fn percent_off(value: f64, reference: f64) -> f64 {
+    100.0 * (value / reference - 1.0)
+}
+
 /// One number rubsim measured, with its unit and the decimals the report
 /// prints it with.
 #[derive(Debug, Clone, Serialize)]

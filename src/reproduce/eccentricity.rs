@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::cases::{self, FIG10};
-use super::claim::{Claim, Verdict};
+use super::claim::{Claim, Verdict, percent_off};
 use super::figures::{self, Trace};
 use super::measure::{Lines, db};
 use super::{Plot, Section};
@@ -82,7 +82,7 @@ pub fn section() -> anyhow::Result<Section> {
                 4,
             );
         }
-        let growth = 100.0 * (amps[amps.len() - 1] / amps[0] - 1.0);
+        let growth = percent_off(amps[amps.len() - 1], amps[0]);
         claims.push(
             claim
                 .number("growth", "0.2 → 0.4 mm:", growth, "%", 1)

@@ -10,7 +10,7 @@ use crate::modal::{
 use crate::model::Model;
 use crate::units::rad_per_s_from_rpm;
 
-use super::claim::{Claim, Verdict};
+use super::claim::{Claim, Verdict, percent_off};
 
 /// Table 2, beam-based model: the first four natural frequencies (Hz).
 pub const TABLE2_HZ: [f64; 4] = [48.6424, 123.6543, 221.7833, 306.6804];
@@ -55,7 +55,7 @@ pub fn table2() -> anyhow::Result<Vec<Claim>> {
     let hz = first_four_hz(&drbc()?)?;
     Ok((0..4)
         .map(|k| {
-            let error = 100.0 * (hz[k] / TABLE2_HZ[k] - 1.0);
+            let error = percent_off(hz[k], TABLE2_HZ[k]);
             Claim::new(
                 &format!("T2.{}", k + 1),
                 "Sec. 3.1, Table 2",
@@ -86,7 +86,7 @@ pub fn fig8() -> anyhow::Result<(Campbell, Vec<Claim>)> {
     anyhow::ensure!(crit.len() >= 3, "fewer than 3 critical speeds: {crit:?}");
     let mut claims: Vec<Claim> = (0..3)
         .map(|k| {
-            let error = 100.0 * (crit[k] / FIG8_RPM[k] - 1.0);
+            let error = percent_off(crit[k], FIG8_RPM[k]);
             Claim::new(
                 &format!("F8.A{}", k + 1),
                 "Sec. 3.1, Fig. 8",

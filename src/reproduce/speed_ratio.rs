@@ -11,7 +11,7 @@ use crate::sim::Response;
 use crate::sim::scenario::{Direction, ProbeSpec, Quantity};
 
 use super::cases::{self, FIG09, FIG10, FIG12_NODES, FIG13, FIG14};
-use super::claim::{Claim, Verdict};
+use super::claim::{Claim, Verdict, percent_off};
 use super::figures::{self, FULL_HZ, Trace, ZOOM_A_HZ, ZOOM_B_HZ};
 use super::measure::{self, Lines, PRESENT_DB, db};
 use super::{Plot, Section, modal};
@@ -384,7 +384,7 @@ fn whirl_claim(
         crate::features::spectrum::FrequencyBand::centred("whirl", f, half, run.sample_rate_hz)?;
     let peak = lines.spectrum().peak(&band);
     let above = lines.above_floor_db(peak.frequency_hz)?;
-    let error = 100.0 * (peak.frequency_hz / paper_hz - 1.0);
+    let error = percent_off(peak.frequency_hz, paper_hz);
     let present = above >= PRESENT_DB;
     let verdict = if present {
         Verdict::within(&[error], WHIRL_LIMIT_PERCENT)
