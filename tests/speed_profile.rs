@@ -243,7 +243,8 @@ fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
          tolerance); the Ω̇ force reversed moves the reference by {sign:.3e}",
         reduced.size(),
     );
-    // Measured 9.6e-5 at the default tolerance, 2.3e-5 at a quarter.
+    // Measured 1.16e-4 at the default tolerance, 2.4e-5 at a quarter (9.6e-5
+    // and 2.3e-5 with every segment's modes decomposed, none continued).
     assert!(diff < 2e-4, "{diff:.3e}");
     assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
     assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");

@@ -2,12 +2,14 @@
 //! reduced basis, whirl direction, Campbell diagram and critical speeds.
 
 pub mod campbell;
+pub mod continuation;
 pub mod reduced;
 pub mod state_space;
 pub mod undamped;
 pub mod whirl;
 
 pub use campbell::{Campbell, CriticalSpeed, Excitation};
+pub use continuation::{Anchor, Modes, NearModes};
 pub use reduced::{Basis, Mode, ReducedSystem, mac};
 pub use state_space::{ComplexModes, StateSpaceError};
 pub use undamped::UndampedModes;

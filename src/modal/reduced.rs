@@ -158,6 +158,13 @@ impl ReducedSystem {
         &self.damping + omega_inner * &self.gyro_inner + (ratio * omega_inner) * &self.gyro_outer
     }
 
+    /// Projected gyroscopic matrix Φ_rᵀ (G_inner + κ G_outer) Φ_r per rad/s
+    /// of inner speed at ratio κ (mass-normalised): the damping's change
+    /// with Ω1, [`Self::damping_at`] = damping + Ω1 × this.
+    pub fn gyroscopic(&self, ratio: f64) -> Mat<f64> {
+        &self.gyro_inner + ratio * &self.gyro_outer
+    }
+
     /// Number of retained modes r.
     pub fn size(&self) -> usize {
         self.omega_squared.len()

@@ -14,7 +14,7 @@ use super::SimError;
 use super::background::ForceSpectra;
 use super::excitation::{ForceDirection, Phasor};
 use super::scenario::{InitialState, Quantity, Scenario};
-use crate::modal::{ComplexModes, ReducedSystem};
+use crate::modal::{ComplexModes, Modes, ReducedSystem};
 use crate::model::DOF_PER_NODE;
 
 /// One signal to evaluate: a row of the modal basis (physical DOF or a
@@ -34,7 +34,7 @@ impl Output {
     /// Its share of each complex mode of `modes`: c S⁻¹ V_top for a
     /// displacement, c V_vel for a velocity, c V_vel λ for an acceleration
     /// (without the direct part of a force).
-    pub(crate) fn observation(&self, modes: &ComplexModes) -> Vec<Complex<f64>> {
+    pub(crate) fn observation(&self, modes: &impl Modes) -> Vec<Complex<f64>> {
         match self.quantity {
             Quantity::Displacement => modes.observation_of(&self.row),
             Quantity::Velocity => modes.velocity_observation_of(&self.row),

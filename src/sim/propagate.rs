@@ -3,9 +3,12 @@
 //! by step in the complex state-space modes of the reduced system
 //! (`ComplexModes`: diagonal). The speed is taken piecewise constant: the
 //! run is cut into [`Segment`]s over which Ω1 stays within a tolerance of
-//! the segment's reference speed, the modes are re-derived at each, and the
-//! state crosses from one set of modes to the next through the physical
-//! state z = [S q, q̇] (η' = V'⁻¹ V η).
+//! the segment's reference speed, the modes are re-derived at each
+//! (continued from the last decomposition while they can be:
+//! `modal::continuation`), and the state crosses from one set of modes to
+//! the next through the physical state z = [S q, q̇] (η' = V'⁻¹ V η). The
+//! free part of the response is kept per conjugate pair of modes
+//! ([`Free`]).
 //!
 //! Speed-locked forces (unbalance with its angular-acceleration term,
 //! tones, bows, static loads) are e^{iν(t − t_s)} S(t): ν the force's
@@ -25,7 +28,10 @@ use super::excitation::{ForceDirection, Phasor};
 use super::linear::{Grid, Output};
 use super::scenario::{InitialState, Quantity, Scenario};
 use super::speed::SpeedProfile;
-use crate::modal::{ComplexModes, ReducedSystem};
+use std::cell::RefCell;
+use std::sync::Arc;
+
+use crate::modal::{Anchor, Modes, NearModes, ReducedSystem};
 use crate::model::DOF_PER_NODE;
 
 type C = Complex<f64>;
@@ -155,18 +161,34 @@ pub(crate) fn locked_forces(s: &Scenario) -> Vec<LockedForce> {
 /// unchanged (9.6e-5 of the peak, the speed tolerance's).
 const KNOT_SPACING_S: f64 = 1e-4;
 
+/// ε² per unit of `integration.speed_tolerance`, for the largest mixing
+/// coefficient ε up to which a segment's modes are continued from the last
+/// decomposition (`modal::continuation`) rather than decomposed anew. The
+/// continued eigenvalues are off by O(ε³) of the gaps between modes, the
+/// eigenvectors (and the response) by O(ε²); the frozen speed of a segment
+/// errs in proportion to the tolerance, so ε² ∝ tolerance keeps the
+/// continuation's share of the error fixed: ε = 0.0032 at the default
+/// tolerance. Measured on a 0.5 s ramp through the critical speed in a
+/// 10-mode basis (`tests/speed_profile.rs`, the fast-ramp test): against a
+/// fine Newmark integration, ε = 0.01 adds 2e-4 of the peak to the
+/// tolerance's 9.6e-5, ε = 0.005 adds 5e-5, ε = 0.003 1e-5; in the
+/// 92-mode basis of a 20 s run-up ε = 0.01 already adds less than 1 % to
+/// the tolerance's error (docs/simulation.md).
+const MIXING_SQUARED_PER_TOLERANCE: f64 = 0.02;
+
 /// One segment's modes and per-force coefficients.
 struct Stage {
-    modes: ComplexModes,
-    /// e^{λh} per mode.
-    decay: Vec<C>,
+    modes: NearModes,
+    /// e^{λh} per kept mode of the free part ([`Free`]).
+    decay: Free,
     /// Per force: its frequency ν at the segment's speed (rad/s), e^{iνh},
     /// and per mode b/(iν − λ) and b/(iν − λ)² (b its participation): the
     /// particular response to e^{iντ} (S + S' τ) is
     /// b e^{iντ} (S/(iν − λ) − S'/(iν − λ)²).
     kernels: Vec<Kernel>,
-    /// Per output: its observation per mode (acceleration: c V_vel λ).
-    observation: Vec<Vec<C>>,
+    /// Per output: its observation per kept mode of the free part
+    /// (acceleration: c V_vel λ).
+    observation: Vec<Free>,
     /// Per output, per force: Σ_k c_k b_k/(iν − λ_k) and Σ_k c_k b_k/(iν − λ_k)²,
     /// the output's particular response per unit amplitude and slope.
     transfer: Vec<Vec<(C, C)>>,
@@ -182,25 +204,21 @@ struct Kernel {
 
 impl Stage {
     fn new(
-        s: &Scenario,
-        reduced: &ReducedSystem,
+        modes: NearModes,
         forces: &[(Vec<f64>, Vec<f64>)],
         locked: &[LockedForce],
         outputs: &[Output],
         speed: f64,
         h: f64,
-    ) -> Result<Stage, SimError> {
-        let modes = ComplexModes::new_sequential(reduced, speed, s.ratio)
-            .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
+    ) -> Stage {
         let lambda = modes.eigenvalues().to_vec();
         let kernels: Vec<Kernel> = (forces.iter().zip(locked))
             .map(|((re, im), l)| {
                 let nu = l.order * speed;
-                let (pr, pi) = (modes.participation_of(re), modes.participation_of(im));
+                let participation = modes.participation_of_phasor(re, im);
                 let (mut first, mut second) = (Vec::new(), Vec::new());
-                for (k, l) in lambda.iter().enumerate() {
+                for (l, b) in lambda.iter().zip(participation) {
                     let inverse = 1.0 / (C::new(0.0, nu) - l);
-                    let b = pr[k] + C::new(0.0, 1.0) * pi[k];
                     first.push(b * inverse);
                     second.push(b * inverse * inverse);
                 }
@@ -214,6 +232,13 @@ impl Stage {
             .collect();
         let observation: Vec<Vec<C>> = outputs.iter().map(|o| o.observation(&modes)).collect();
         let sum = |c: &[C], x: &[C]| c.iter().zip(x).map(|(c, x)| c * x).sum::<C>();
+        let kept = |per_mode: &dyn Fn(usize) -> C| {
+            let mut free = Free::zeros(modes.pairs().len());
+            for (i, &(k, _)) in modes.pairs().iter().enumerate() {
+                (free.re[i], free.im[i]) = (per_mode(k).re, per_mode(k).im);
+            }
+            free
+        };
         let transfer = (observation.iter())
             .map(|c| {
                 (kernels.iter())
@@ -221,19 +246,54 @@ impl Stage {
                     .collect()
             })
             .collect();
-        Ok(Stage {
-            decay: lambda.iter().map(|l| (l * h).exp()).collect(),
+        Stage {
+            decay: kept(&|k| (lambda[k] * h).exp()),
+            observation: (observation.iter()).map(|c| kept(&|k| c[k])).collect(),
             modes,
             kernels,
-            observation,
             transfer,
-        })
+        }
+    }
+
+    /// A modal vector over every mode (the free part ξ, or a part of it)
+    /// folded onto the kept modes, added to `free`.
+    fn add_folded(&self, free: &mut Free, full: &[C]) {
+        for (i, &(k, partner)) in self.modes.pairs().iter().enumerate() {
+            let v = full[k] + partner.map_or(C::new(0.0, 0.0), |j| full[j].conj());
+            free.re[i] += v.re;
+            free.im[i] += v.im;
+        }
+    }
+
+    /// `full` folded onto the kept modes.
+    fn fold(&self, full: &[C]) -> Free {
+        let mut free = Free::zeros(self.modes.pairs().len());
+        self.add_folded(&mut free, full);
+        free
+    }
+
+    /// The modal state over every mode of the real physical state that the
+    /// kept modes hold as `free`: conjugate-symmetric, ζ/2 on a pair's
+    /// upper member and its conjugate on the other, Re ζ on a real mode.
+    fn unfold(&self, free: &Free) -> Vec<C> {
+        let mut full = vec![C::new(0.0, 0.0); self.modes.eigenvalues().len()];
+        for (&(k, partner), (re, im)) in self.modes.pairs().iter().zip(free.re.iter().zip(&free.im))
+        {
+            match partner {
+                Some(j) => {
+                    full[k] = C::new(re / 2.0, im / 2.0);
+                    full[j] = C::new(re / 2.0, -im / 2.0);
+                }
+                None => full[k] = C::new(*re, 0.0),
+            }
+        }
+        full
     }
 
     /// The particular modal state of the forces whose current values are
     /// `value` (e^{iντ} S) and slopes `slope` (e^{iντ} S', 1/s).
     fn particular(&self, value: &[C], slope: &[C]) -> Vec<C> {
-        let mut eta = vec![C::new(0.0, 0.0); self.decay.len()];
+        let mut eta = vec![C::new(0.0, 0.0); self.modes.eigenvalues().len()];
         for ((k, v), d) in self.kernels.iter().zip(value).zip(slope) {
             for ((e, a), b) in eta.iter_mut().zip(&k.first).zip(&k.second) {
                 *e += a * v - b * d;
@@ -244,14 +304,7 @@ impl Stage {
 
     /// η carried into `next`'s modes: V'⁻¹ V η.
     fn carry(&self, next: &Stage, eta: &[C]) -> Vec<C> {
-        let (v, w) = (self.modes.state_vectors(), next.modes.state_inverse());
-        let n = eta.len();
-        let z: Vec<C> = (0..n)
-            .map(|i| (0..n).map(|k| v[(i, k)] * eta[k]).sum())
-            .collect();
-        (0..n)
-            .map(|i| (0..n).map(|k| w[(i, k)] * z[k]).sum())
-            .collect()
+        self.modes.carry(&next.modes, eta)
     }
 }
 
@@ -329,7 +382,33 @@ fn locked_response(
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
-    let stage_at = |speed| Stage::new(s, reduced, &forces, &locked, outputs, speed, h);
+    // Modes continued from the last decomposition while they can be
+    // (`MIXING_LIMIT`), else decomposed anew at the segment's speed.
+    let anchor: RefCell<Option<Arc<Anchor>>> = RefCell::new(None);
+    let mixing_limit = (s.integration.speed_tolerance() * MIXING_SQUARED_PER_TOLERANCE).sqrt();
+    let modes_at = |speed: f64| -> Result<NearModes, SimError> {
+        let mut current = anchor.borrow_mut();
+        if let Some(near) = (current.as_ref()).and_then(|a| Anchor::near(a, speed, mixing_limit)) {
+            return Ok(near);
+        }
+        let fresh = Arc::new(
+            Anchor::new(reduced, speed, s.ratio)
+                .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?,
+        );
+        let modes = Anchor::itself(&fresh);
+        *current = Some(fresh);
+        Ok(modes)
+    };
+    let stage_at = |speed| -> Result<Stage, SimError> {
+        Ok(Stage::new(
+            modes_at(speed)?,
+            &forces,
+            &locked,
+            outputs,
+            speed,
+            h,
+        ))
+    };
     // Time at the start of step k.
     let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
     let segment_end = |i: usize| segments.get(i + 1).map_or(grid.len, |sg| sg.first_step);
@@ -385,14 +464,15 @@ fn locked_response(
             profile.speed(start),
             &stage_at,
         )?,
-        InitialState::Rest => vec![C::new(0.0, 0.0); stage.decay.len()],
+        InitialState::Rest => vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()],
     };
-    let mut xi = knots.free_part(&stage, eta);
+    let mut free = stage.fold(&knots.free_part(&stage, eta));
+    let (mut sums, mut lanes) = (vec![0.0; outputs.len()], vec![[0.0; LANES]; outputs.len()]);
     let mut segment = 0;
     for k in 0..grid.len {
         let t_start = time(k);
         if segment_end(segment) == k {
-            let eta = knots.total(&stage, &xi);
+            let eta = knots.total(&stage, &free);
             segment += 1;
             let next = stage_at(segments[segment].speed)?;
             let eta = stage.carry(&next, &eta);
@@ -400,33 +480,33 @@ fn locked_response(
             knot_end = next_knot(k, segment);
             let (g, end) = (amplitudes(read_time(k)), amplitudes_before(knot_end));
             knots = Knots::open(&stage, h, t_start, g, time(knot_end), &end);
-            xi = knots.free_part(&stage, eta);
+            free = stage.fold(&knots.free_part(&stage, eta));
         } else if k == knot_end {
             let restart = is_kink(k).then(|| amplitudes(read_time(k)));
             knot_end = next_knot(k, segment);
             let end = amplitudes_before(knot_end);
-            knots.next(&stage, &mut xi, (t_start, restart), (time(knot_end), &end));
+            knots.next(
+                &stage,
+                &mut free,
+                (t_start, restart),
+                (time(knot_end), &end),
+            );
         }
         knots.step(&stage);
-        for (x, d) in xi.iter_mut().zip(&stage.decay) {
-            *x *= d;
-        }
+        free.step(&stage.decay, &stage.observation, &mut sums, &mut lanes);
         let t = t_start + h;
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
         // continuous there, only the direct part of an acceleration jumps.
         let after_kink = is_kink(k + 1).then(|| amplitudes(read_time(k + 1)));
         let force_now = after_kink.as_deref().unwrap_or(&knots.value);
-        for (((o, obs), out), (transfer, direct)) in (outputs.iter().zip(&stage.observation))
+        for (((o, free), out), (transfer, direct)) in (outputs.iter().zip(&sums))
             .zip(series.iter_mut())
             .zip(stage.transfer.iter().zip(&feedthrough))
         {
             if k < o.from {
                 continue;
             }
-            let free: f64 = (obs.iter().zip(&xi))
-                .map(|(c, e)| c.re * e.re - c.im * e.im)
-                .sum();
             let mut y = free + knots.forced(transfer);
             if o.quantity == Quantity::Acceleration {
                 y += (direct.iter().zip(force_now))
@@ -473,6 +553,71 @@ fn steady_start(
     let eta = at_start.particular(&knots.value, &slope);
     Ok(at_start.carry(stage, &eta))
 }
+
+/// The free part ξ of the modal state kept per conjugate pair
+/// (`NearModes::pairs`): ζ_k = ξ_k + conj(ξ_k̄) for a pair's upper member
+/// k, ξ_k for a real mode. A real output Re Σ_k c_k ξ_k is Σ Re(c_k ζ_k)
+/// over the kept modes (c_k̄ = conj c_k) and ζ_k decays as e^{λ_k t}, so a
+/// step touches half the modes; real and imaginary parts are held apart so
+/// it vectorises. (Also the per-mode factors of a step, e^{λh}, and an
+/// output's observation.)
+struct Free {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Free {
+    /// Zeros over `kept` modes, padded to whole groups of [`LANES`] (the
+    /// padding's decay and observation are 0, so it stays 0).
+    fn zeros(kept: usize) -> Free {
+        let n = kept.div_ceil(LANES) * LANES;
+        Free {
+            re: vec![0.0; n],
+            im: vec![0.0; n],
+        }
+    }
+
+    /// One step: ζ ← e^{λh} ζ (`by`), then each observation's Σ Re(c_k ζ_k)
+    /// into `sums` (one per observation), in one pass over the kept modes,
+    /// [`LANES`] at a time so it vectorises (the partial sums in a fixed
+    /// order: the same bytes on every machine and thread count).
+    fn step(
+        &mut self,
+        by: &Free,
+        observations: &[Free],
+        sums: &mut [f64],
+        lanes: &mut [[f64; LANES]],
+    ) {
+        lanes.iter_mut().for_each(|l| *l = [0.0; LANES]);
+        let groups = (self
+            .re
+            .chunks_exact_mut(LANES)
+            .zip(self.im.chunks_exact_mut(LANES)))
+        .zip(by.re.chunks_exact(LANES).zip(by.im.chunks_exact(LANES)));
+        for (g, ((zr, zi), (dr, di))) in groups.enumerate() {
+            let (mut re, mut im) = ([0.0; LANES], [0.0; LANES]);
+            for l in 0..LANES {
+                re[l] = zr[l] * dr[l] - zi[l] * di[l];
+                im[l] = zr[l] * di[l] + zi[l] * dr[l];
+            }
+            zr.copy_from_slice(&re);
+            zi.copy_from_slice(&im);
+            let at = g * LANES..(g + 1) * LANES;
+            for (lane, c) in lanes.iter_mut().zip(observations) {
+                let (cr, ci) = (&c.re[at.clone()], &c.im[at.clone()]);
+                for l in 0..LANES {
+                    lane[l] += cr[l] * re[l] - ci[l] * im[l];
+                }
+            }
+        }
+        for (sum, lane) in sums.iter_mut().zip(lanes.iter()) {
+            *sum = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+        }
+    }
+}
+
+/// Kept modes handled at once by [`Free::step`].
+const LANES: usize = 4;
 
 /// The speed-locked forces between two knots of a segment started at
 /// `origin` (s): force f is e^{iν(t − origin)} (S + S' (t − T)) from knot
@@ -554,7 +699,7 @@ impl Knots {
     fn next(
         &mut self,
         stage: &Stage,
-        xi: &mut [C],
+        free: &mut Free,
         (from, restart): (f64, Option<Vec<C>>),
         (until, end): (f64, &[C]),
     ) {
@@ -573,6 +718,7 @@ impl Knots {
         }
         let old = std::mem::take(&mut self.rate);
         self.aim(stage, end);
+        let mut jump = vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()];
         for ((((k, new), old), turn), (before, start)) in (stage.kernels.iter())
             .zip(&self.rate)
             .zip(&old)
@@ -581,16 +727,17 @@ impl Knots {
         {
             let (step, bend) = (turn * (before - start), turn * (new - old));
             if step != C::new(0.0, 0.0) {
-                for (x, a) in xi.iter_mut().zip(&k.first) {
+                for (x, a) in jump.iter_mut().zip(&k.first) {
                     *x += a * step;
                 }
             }
             if bend != C::new(0.0, 0.0) {
-                for (x, b) in xi.iter_mut().zip(&k.second) {
+                for (x, b) in jump.iter_mut().zip(&k.second) {
                     *x += b * bend;
                 }
             }
         }
+        stage.add_folded(free, &jump);
     }
 
     /// Advances the forces by one step.
@@ -614,10 +761,13 @@ impl Knots {
         eta.into_iter().zip(p).map(|(e, p)| e - p).collect()
     }
 
-    /// η = ξ + the particular state now.
-    fn total(&self, stage: &Stage, xi: &[C]) -> Vec<C> {
-        let p = stage.particular(&self.value, &self.slope);
-        xi.iter().zip(p).map(|(x, p)| x + p).collect()
+    /// The modal state (over every mode, conjugate-symmetric) of the real
+    /// physical state now: the free part plus the particular one.
+    fn total(&self, stage: &Stage, free: &Free) -> Vec<C> {
+        let mut total = stage.fold(&stage.particular(&self.value, &self.slope));
+        (total.re.iter_mut().zip(&free.re)).for_each(|(t, f)| *t += f);
+        (total.im.iter_mut().zip(&free.im)).for_each(|(t, f)| *t += f);
+        stage.unfold(&total)
     }
 
     /// An output's particular response now, Re Σ_f (P_f value_f − Q_f slope_f).
@@ -661,8 +811,8 @@ mod tests {
     /// Knots 1e-4 s apart against a knot at every step (the exact
     /// integration of a force linear across each step), under a 1 %, 2 Hz
     /// drift with both unbalances and a 26th-order tone: the response moves
-    /// by less than 1e-6 of its RMS (measured 2.1e-8 on the casing
-    /// accelerations, 4.4e-7 on the rotor displacements; the tone's
+    /// by less than 1e-6 of its RMS (measured 5.7e-7 on the casing
+    /// accelerations, 8.0e-7 on the rotor displacements; the tone's
     /// amplitude curvature, 26 Ω̇ ≈ 1.2e3 /s², bounds the force's error by
     /// |S̈| H²/8 ≈ 1.5e-6 at its peak).
     #[test]
