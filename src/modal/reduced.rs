@@ -160,7 +160,9 @@ impl ReducedSystem {
 
     /// Projected gyroscopic matrix Φ_rᵀ (G_inner + κ G_outer) Φ_r per rad/s
     /// of inner speed at ratio κ (mass-normalised): the damping's change
-    /// with Ω1, [`Self::damping_at`] = damping + Ω1 × this.
+    /// with Ω1, [`Self::damping_at`] = damping + Ω1 × this (up to rounding:
+    /// `damping_at` keeps its own order of sums, so its results stay as
+    /// they were).
     pub fn gyroscopic(&self, ratio: f64) -> Mat<f64> {
         &self.gyro_inner + ratio * &self.gyro_outer
     }

@@ -235,7 +235,8 @@ impl Stage {
         let kept = |per_mode: &dyn Fn(usize) -> C| {
             let mut free = Free::zeros(modes.pairs().len());
             for (i, &(k, _)) in modes.pairs().iter().enumerate() {
-                (free.re[i], free.im[i]) = (per_mode(k).re, per_mode(k).im);
+                let v = per_mode(k);
+                (free.re[i], free.im[i]) = (v.re, v.im);
             }
             free
         };
