@@ -87,6 +87,29 @@ fn kill_9_then_rerun_equals_an_uninterrupted_run() {
     assert_eq!(manifest(&out).len(), COUNT as usize);
 }
 
+/// A kill during the very first write (the incomplete `dataset.json`, before
+/// its rename) leaves only the lock file and that write's temporary file: the
+/// folder is still this run's, so the rerun must take it up. (A Slurm
+/// requeue landing there made CI's cluster check fail.)
+#[test]
+fn a_kill_before_dataset_json_is_in_place_still_resumes() {
+    let dir = scratch_dir("dataset_resume_first_write");
+    let scenario = short_scenario(&dir);
+    let reference = dir.join("reference");
+    generate(&scenario, &reference, 2, &["--jobs", "1"]);
+
+    let out = dir.join("killed_early");
+    fs::create_dir_all(&out).unwrap();
+    fs::write(out.join(".rubsim.lock"), b"").unwrap();
+    fs::write(
+        out.join(".dataset.json.4242-00000000deadbeef-0.tmp"),
+        b"{\"ide",
+    )
+    .unwrap();
+    generate(&scenario, &out, 2, &["--jobs", "1"]);
+    assert_same_dir(&reference, &out);
+}
+
 #[test]
 fn ctrl_c_stops_cleanly_and_says_how_to_resume() {
     let dir = scratch_dir("dataset_resume_sigint");

@@ -53,8 +53,15 @@ pub fn prepare(out: &Path, info: &DatasetInfo, what: &str) -> anyhow::Result<Dir
         None => {
             let entries = std::fs::read_dir(out)
                 .with_context(|| format!("--out {}: cannot list", out.display()))?;
+            // A kill during this function's first write leaves the lock
+            // and that write's temporary file: still an empty folder.
             let others = entries
-                .filter(|e| e.as_ref().map_or(true, |e| e.file_name() != LOCK_FILE))
+                .filter(|e| {
+                    e.as_ref().map_or(true, |e| {
+                        let name = e.file_name();
+                        name != LOCK_FILE && !is_temporary(&name.to_string_lossy())
+                    })
+                })
                 .count();
             if others > 0 {
                 bail!(
@@ -70,18 +77,23 @@ pub fn prepare(out: &Path, info: &DatasetInfo, what: &str) -> anyhow::Result<Dir
     Ok(held)
 }
 
-/// Removes temporary files of interrupted writes (hidden names ending
-/// `.tmp`, or holding `.partial-`): they never carry a final name.
+/// Removes temporary files of interrupted writes.
 pub fn remove_stale_temporaries(out: &Path) -> anyhow::Result<()> {
     for entry in std::fs::read_dir(out)? {
         let entry = entry?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') && (name.ends_with(".tmp") || name.contains(".partial-")) {
+        if is_temporary(&name) {
             std::fs::remove_file(entry.path())
                 .with_context(|| format!("{}: cannot remove stale temporary file", name))?;
         }
     }
     Ok(())
+}
+
+/// A temporary file of an interrupted write (a hidden name ending `.tmp`,
+/// or holding `.partial-`): such files never carry a final name.
+fn is_temporary(name: &str) -> bool {
+    name.starts_with('.') && (name.ends_with(".tmp") || name.contains(".partial-"))
 }
 
 /// Writes the manifest (rows sorted by index) and the final `dataset.json`,
