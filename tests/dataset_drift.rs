@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use dataset_support::scratch_dir;
+use dataset_support::{constant_speed_default, scratch_dir, with_drift};
 use rubsim::dataset::{DatasetScenario, draw, record};
 use rubsim::units::rpm_from_rad_per_s;
 
@@ -18,27 +18,37 @@ fn default_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/default.toml")
 }
 
+/// `scenarios/default.toml` with its drift lines replaced by `lines`.
+fn with_drift_lines(dir: &Path, file: &str, lines: &str) -> PathBuf {
+    let text = fs::read_to_string(default_path()).unwrap();
+    let path = dir.join(file);
+    fs::write(&path, with_drift(&text, lines)).unwrap();
+    path
+}
+
 /// `scenarios/default.toml` with a drift of 0.2–0.8 % RMS up to 0.5–2 Hz.
 fn drifting(dir: &Path) -> PathBuf {
-    let text = fs::read_to_string(default_path()).unwrap();
-    let anchor = "ratio_variation = { uniform = [-0.01, 0.01] }";
-    assert!(text.contains(anchor), "the default changed");
-    let text = text.replacen(
-        anchor,
-        &format!(
-            "{anchor}\ndrift_percent = {{ uniform = [0.2, 0.8] }}\n\
-             drift_bandwidth_hz = {{ uniform = [0.5, 2.0] }}"
-        ),
-        1,
-    );
-    let path = dir.join("drifting.toml");
-    fs::write(&path, text).unwrap();
-    path
+    with_drift_lines(
+        dir,
+        "drifting.toml",
+        "drift_percent = { uniform = [0.2, 0.8] }\n\
+         drift_bandwidth_hz = { uniform = [0.5, 2.0] }\n",
+    )
+}
+
+#[test]
+fn the_default_scenario_drifts() {
+    let d = DatasetScenario::load(&default_path()).unwrap();
+    let dr = draw(&d, 0).unwrap();
+    assert!(!dr.scenario.speeds().inner.is_constant());
+    let percent: f64 = dr.parameters["operating.drift_percent"].parse().unwrap();
+    assert!((0.05..=0.5).contains(&percent), "{percent}");
 }
 
 #[test]
 fn a_constant_speed_scenario_draws_no_drift() {
-    let d = DatasetScenario::load(&default_path()).unwrap();
+    let dir = scratch_dir("dataset_no_drift");
+    let d = DatasetScenario::load(&constant_speed_default(&dir)).unwrap();
     let dr = draw(&d, 0).unwrap();
     assert!(dr.scenario.profile.is_none());
     assert!(!dr.parameters.keys().any(|k| k.contains("drift")));

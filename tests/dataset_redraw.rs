@@ -156,13 +156,15 @@ fn a_penetration_deeper_than_the_clearance_is_drawn_again() {
     assert_eq!(row.fault_draw.to_string(), rec.label["fault_draw"]);
 }
 
-/// Recording 759 of the default scenario (a loose mount) grows on its
-/// first 8 fault draws: with at most 8 a 1000-recording default build
-/// failed there. The default `max_fault_draws` (32) keeps a later draw.
+/// Recording 759 of rubsim-rub-v1's scenario (the default as published,
+/// a loose mount) grows on its first 8 fault draws: with at most 8 that
+/// 1000-recording build failed there. The default `max_fault_draws` (32)
+/// keeps a later draw.
 #[test]
-fn the_default_scenario_redraws_past_eight_draws() {
+fn the_v1_scenario_redraws_past_eight_draws() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
+    let v1 = root.join("benchmarks/scenarios/rubsim-rub-v1/default.toml");
+    let d = DatasetScenario::load(&v1).unwrap();
     assert_eq!(d.file.max_fault_draws, 32);
     let rec = record(&d, 759).unwrap();
     println!("{:?}", rec.label);

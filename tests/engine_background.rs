@@ -2,6 +2,8 @@
 //! PSD, the structure's response to them equals |H(f)|² S_F(f) from the
 //! full FE matrices, and tones appear where their orders put them.
 
+mod dataset_support;
+
 use std::path::Path;
 
 use nalgebra::{Complex, DMatrix, DVector};
@@ -192,13 +194,16 @@ fn the_casing_response_equals_the_full_order_frequency_response() {
 /// Hann amplitude spectrum within ±30 Hz on the channel that shows it
 /// best, and a shaped background: the standard deviation of the Welch PSD
 /// in dB over 200 Hz–9 kHz is ≥ 6 dB on every channel (white noise gives
-/// ≈ 4.3/√24 ≈ 0.9 dB with these 24 segments).
+/// ≈ 4.3/√24 ≈ 0.9 dB with these 24 segments). At a constant speed: the
+/// default's speed drift spreads a high order's line over many bins of a
+/// 2 s time spectrum (the 82nd outer order stood 4 dB over its floor), which
+/// is what order tracking is for (`tests/order_tracking.rs`).
 #[test]
 fn a_healthy_default_recording_shows_its_tones_over_a_shaped_background() {
     use rubsim::dataset::{Class, DatasetScenario, draw, record};
     use rubsim::features::spectrum::Spectrum;
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let d = DatasetScenario::load(&root.join("scenarios/default.toml")).unwrap();
+    let dir = dataset_support::scratch_dir("engine_background_tones");
+    let d = DatasetScenario::load(&dataset_support::constant_speed_default(&dir)).unwrap();
     let dr = draw(&d, 0).unwrap();
     assert_eq!(dr.class, Class::Healthy);
     let rec = record(&d, 0).unwrap();

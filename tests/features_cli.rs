@@ -155,11 +155,10 @@ fn numpy_reads_the_documented_columns_and_rusts_values() {
         assert!(units.contains(unit), "no '{unit}' in {units}");
     }
     // A healthy draw has its blades too: N f1 from the recording record's
-    // blade count and the speed series, not from the label.
-    let f1 = rec.label["param.operating.speed_rpm"]
-        .parse::<f64>()
-        .unwrap()
-        / 60.0;
+    // blade count and the mean of the (drifting) speed series, not from
+    // the label's set point.
+    let lp = rec.speeds.iter().find(|s| s.spool == "lp").unwrap();
+    let f1 = lp.rpm.iter().sum::<f64>() / lp.rpm.len() as f64 / 60.0;
     let blades: f64 = rec.info["blades"].parse().unwrap();
     let expected_impact = expected[0].features.get("impact_expected_inner").unwrap();
     assert!((expected_impact - blades * f1).abs() < 1e-9 * blades * f1);
@@ -204,12 +203,22 @@ fn per_window_rows_in_channel_then_window_order() {
         );
         assert_eq!(l[col("window_duration")], "0.5");
     }
+    // Window 3 (0.75–1.25 s): its tach-derived speed against the time
+    // average of the drifting 10 Hz speed series over the window
+    // (trapezoids: the samples at 0.8 … 1.2 s and the series at the ends).
     let speed: f64 = lines[3][col("order_inner_speed")].parse().unwrap();
     let rec = rubsim::record::read(&file).unwrap();
-    let f1 = rec.label["param.operating.speed_rpm"]
-        .parse::<f64>()
-        .unwrap()
-        / 60.0;
+    let lp = rec.speeds.iter().find(|s| s.spool == "lp").unwrap();
+    let at = |t: f64| {
+        let u = t * lp.sample_rate_hz;
+        let k = u.floor() as usize;
+        lp.rpm[k] + (u - k as f64) * (lp.rpm[k + 1] - lp.rpm[k])
+    };
+    let knots = [0.75, 0.8, 0.9, 1.0, 1.1, 1.2, 1.25];
+    let area: f64 = (knots.windows(2))
+        .map(|w| 0.5 * (at(w[0]) + at(w[1])) * (w[1] - w[0]))
+        .sum();
+    let f1 = area / 0.5 / 60.0;
     assert!(
         (speed - f1).abs() < 1e-3 * f1,
         "window tach speed {speed} Hz, f1 {f1} Hz"

@@ -42,6 +42,10 @@ fn scenario_text(class: &str) -> String {
     set(&mut t, "operating", "ratio", 1.6.into());
     set(&mut t, "operating", "speed_variation", 0.0.into());
     set(&mut t, "operating", "ratio_variation", 0.0.into());
+    t["operating"]
+        .as_table_mut()
+        .unwrap()
+        .remove("drift_percent"); // a constant speed
     // The paper's case as the paper simulates it: no engine tones or
     // background.
     t.remove("engine");

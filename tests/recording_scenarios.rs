@@ -5,8 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod dataset_support;
 mod python_env;
 
+use dataset_support::DEFAULT_DRIFT;
 use python_env::python;
 use rubsim::dataset::{DatasetScenario, Layout, record, record_to};
 use rubsim::record;
@@ -83,13 +85,19 @@ fn recordings_round_trip_and_pass_the_independent_readers() {
                     .all(|(x, y)| x.to_bits() == y.to_bits())
             );
         }
-        // One tach pulse per completed revolution of each spool.
+        // One tach pulse per revolution of each spool: the count is the
+        // speed's integral over the 0.5 s within 1 (`dataset_drift` checks
+        // that against the drawn profile). Here the integral is the mean
+        // of the 10 Hz speed series times 0.5 s, off under the default's
+        // drift (≤ 0.5 % RMS, ≤ 2 Hz: the speed moves ≤ ~0.5 % in a 0.1 s
+        // sample interval) by at most 0.5 % of the revolutions.
         for (tach, speed) in rec.tach.iter().zip(&rec.speeds) {
-            let revolutions = (speed.rpm[0] / 60.0 * 0.5).floor() as usize;
-            assert_eq!(
-                tach.pulse_times_s.len(),
-                revolutions,
-                "{class} {}",
+            let mean_rpm = speed.rpm.iter().sum::<f64>() / speed.rpm.len() as f64;
+            let revolutions = mean_rpm / 60.0 * 0.5;
+            let count = tach.pulse_times_s.len() as f64;
+            assert!(
+                (count - revolutions).abs() <= 1.0 + 0.005 * revolutions,
+                "{class} {}: {count} pulses, {revolutions:.4} revolutions",
                 tach.spool
             );
         }
@@ -167,6 +175,7 @@ fn inspect_shows_the_impact_line_of_the_papers_case() {
                 "speed_variation = 0.0",
             ),
             ("ratio = { uniform = [1.1, 1.7] }", "ratio = 1.6"),
+            (DEFAULT_DRIFT, ""), // the paper's constant speed
             (
                 "clearance = { uniform = [6.0e-3, 9.0e-3] }",
                 "clearance = 7.5e-3",

@@ -23,6 +23,28 @@ pub fn csv_rows(path: &Path) -> Vec<BTreeMap<String, String>> {
         .collect()
 }
 
+/// The speed-drift lines of `scenarios/default.toml`'s `[operating]`.
+pub const DEFAULT_DRIFT: &str = "drift_percent = { uniform = [0.05, 0.5] }\n\
+                                 drift_bandwidth_hz = { uniform = [0.2, 2.0] }\n";
+
+/// A scenario text (`scenarios/default.toml` or an edit of it) with its
+/// speed-drift lines replaced by `lines` ("" for a constant speed).
+pub fn with_drift(text: &str, lines: &str) -> String {
+    assert!(text.contains(DEFAULT_DRIFT), "the default's drift changed");
+    text.replacen(DEFAULT_DRIFT, lines, 1)
+}
+
+/// `scenarios/default.toml` at a constant speed (no drift), written into
+/// `dir` as `default.toml`; its path. For checks of what a constant speed
+/// makes exact (a line on its bin, a revolution count).
+pub fn constant_speed_default(dir: &Path) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = fs::read_to_string(root.join("scenarios/default.toml")).unwrap();
+    let path = dir.join("default.toml");
+    fs::write(&path, with_drift(&text, "")).unwrap();
+    path
+}
+
 /// A fresh, empty directory for one test under cargo's target tmp dir.
 pub fn scratch_dir(test: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(test);
