@@ -10,7 +10,7 @@ use std::f64::consts::TAU;
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use dataset_support::{constant_speed_default, scratch_dir, with_drift};
+use dataset_support::{DEFAULT_DRIFT, constant_speed_default, scratch_dir, with_drift};
 use rubsim::dataset::{DatasetScenario, draw, record};
 use rubsim::units::rpm_from_rad_per_s;
 
@@ -99,4 +99,55 @@ fn a_drifting_recording_follows_its_drawn_profile() {
         tach.pulse_times_s.len()
     );
     assert!((tach.pulse_times_s.len() as f64 - turns).abs() <= 1.0 + 1e-9);
+}
+
+/// With `outer_drift_percent` the outer spool drifts on its own: recording
+/// 0 carries both drifts' parameters, its `/speed/hp` samples are the
+/// outer profile's Ω2 (1e-9 relative) and no longer κ × `/speed/lp`
+/// (the ratio moves by more than a tenth of the drawn RMS), and the outer
+/// tach counts the outer spool's integrated revolutions ±1. Without it
+/// (every scenario so far) the ratio holds to rounding.
+#[test]
+fn an_outer_drift_moves_the_speed_ratio() {
+    let dir = scratch_dir("dataset_outer_drift");
+    let path = with_drift_lines(
+        &dir,
+        "outer.toml",
+        &format!(
+            "{DEFAULT_DRIFT}outer_drift_percent = {{ uniform = [0.3, 0.8] }}\n\
+             outer_drift_bandwidth_hz = {{ uniform = [0.5, 2.0] }}\n"
+        ),
+    );
+    let ratio_spread = |path: &Path| -> (f64, Option<f64>) {
+        let d = DatasetScenario::load(path).unwrap();
+        let dr = draw(&d, 0).unwrap();
+        let rec = record(&d, 0).unwrap();
+        let spool = |name: &str| rec.speeds.iter().find(|s| s.spool == name).unwrap();
+        let (lp, hp) = (spool("lp"), spool("hp"));
+        let ratios: Vec<f64> = (hp.rpm.iter().zip(&lp.rpm)).map(|(h, l)| h / l).collect();
+        let (lo, hi) = (ratios.iter()).fold((f64::INFINITY, 0.0_f64), |(lo, hi), &r| {
+            (lo.min(r), hi.max(r))
+        });
+        let speeds = dr.scenario.speeds();
+        for (k, rpm) in hp.rpm.iter().enumerate() {
+            let expected = rpm_from_rad_per_s(speeds.outer.speed(k as f64 / hp.sample_rate_hz));
+            assert!((rpm - expected).abs() <= 1e-9 * expected, "sample {k}");
+        }
+        let duration = d.file.integration.duration;
+        let tach = rec.tach.iter().find(|t| t.spool == "hp").unwrap();
+        let turns = (speeds.outer.angle(duration) - speeds.outer.angle(0.0)) / TAU;
+        assert!((tach.pulse_times_s.len() as f64 - turns).abs() <= 1.0 + 1e-9);
+        let percent =
+            (dr.parameters.get("operating.outer_drift_percent")).map(|p| p.parse::<f64>().unwrap());
+        ((hi - lo) / lo, percent)
+    };
+    let (moved, percent) = ratio_spread(&path);
+    let percent = percent.expect("the outer drift's parameter");
+    println!("outer drift {percent:.3} %: κ spans {:.3} %", 100.0 * moved);
+    assert!((0.3..=0.8).contains(&percent), "{percent}");
+    assert!(moved > 0.1 * percent / 100.0, "{moved:e}");
+    let (held, none) = ratio_spread(&default_path());
+    println!("default: κ spans {held:.1e}");
+    assert!(none.is_none());
+    assert!(held < 1e-12, "{held:e}");
 }

@@ -345,7 +345,7 @@ fn healthy_lines_equal_the_full_order_frequency_response() {
     )
     .unwrap();
     for u in &s.unbalance {
-        let w = u.speed_factor * s.spin;
+        let w = u.spool.factor(s.ratio) * s.spin;
         let a = DMatrix::from_fn(n, n, |i, j| {
             Complex::new(
                 sys.stiffness[(i, j)] - w * w * sys.mass[(i, j)],

@@ -250,6 +250,7 @@ fn bad_scenarios_are_refused_and_write_nothing() {
 #[test]
 fn bad_speed_profiles_are_refused_and_write_nothing() {
     let profile = |lines: &str| format!("ratio = 1.6\n\n[operating.profile]\n{lines}");
+    let outer = |lines: &str| format!("ratio = 1.6\n\n[operating.outer_profile]\n{lines}");
     let ramp = |from: f64, to: f64, start: f64, end: f64| {
         profile(&format!(
             "kind = \"ramp\"\nfrom_rpm = {from:?}\nto_rpm = {to:?}\nstart_s = {start:?}\nend_s = {end:?}"
@@ -305,6 +306,45 @@ fn bad_speed_profiles_are_refused_and_write_nothing() {
                 ),
             ],
             "field `operating.speed_rpm` = (missing)",
+        ),
+        (
+            "outer_profile_times",
+            vec![(
+                "ratio = 1.6",
+                outer("kind = \"table\"\npoints = [[0.0, 3000.0], [1.0, 3500.0], [1.0, 4000.0]]"),
+            )],
+            "field `operating.outer_profile.points[2][0]` = 1: allowed: a time after the previous point's (1 s)",
+        ),
+        (
+            "outer_profile_negative_speed",
+            vec![(
+                "ratio = 1.6",
+                outer("kind = \"table\"\npoints = [[0.0, 3000.0], [1.0, -1.0]]"),
+            )],
+            "field `operating.outer_profile.points[1][1]` = -1",
+        ),
+        (
+            "outer_profile_acceleration",
+            vec![(
+                "ratio = 1.6",
+                outer(
+                    "kind = \"ramp\"\nfrom_rpm = 0.0\nto_rpm = 30000.0\nstart_s = 0.0\nend_s = 0.001",
+                ),
+            )],
+            "field `operating.outer_profile` = a speed change of",
+        ),
+        (
+            "outer_profile_drift_without_set_point",
+            vec![
+                ("speed_rpm = 2400.0\n", String::new()),
+                (
+                    "ratio = 1.6",
+                    profile(
+                        "kind = \"ramp\"\nfrom_rpm = 2000.0\nto_rpm = 2400.0\nstart_s = 0.0\nend_s = 1.0",
+                    ) + "\n\n[operating.outer_profile]\nkind = \"drift\"\npercent = 1.0\nbandwidth_hz = 1.0\nseed = 1",
+                ),
+            ],
+            "field `operating.speed_rpm` = (missing): allowed: a speed > 0 (rpm): an outer_profile drift",
         ),
         (
             "profile_tolerance",

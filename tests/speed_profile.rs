@@ -44,6 +44,16 @@ fn scenario_text(file: &str, settle: f64, duration: f64, profile: &str) -> Strin
     text
 }
 
+/// `text` with `outer` (TOML lines of `[operating.outer_profile]`) added
+/// at the end of `[operating]`.
+fn with_outer(text: &str, outer: &str) -> String {
+    let at = text.find("ratio = ").unwrap();
+    let end = at + text[at..].find("\n\n").unwrap();
+    let mut text = text.to_string();
+    text.insert_str(end, &format!("\n[operating.outer_profile]\n{outer}"));
+    text
+}
+
 /// A scenario text, checked with the built-in model.
 fn checked(text: &str) -> Scenario {
     let file: ScenarioFile = toml::from_str(text).unwrap_or_else(|e| panic!("{e}"));
@@ -113,11 +123,11 @@ fn background_and_transients_through_the_propagator_equal_the_closed_form() {
 }
 
 /// A plain modal Newmark integration (β = ¼, γ = ½) of the linear response
-/// to the unbalances, with D(Ω1(t)) and the forces re-evaluated every
-/// sub-step (`sub` per step of `s`'s grid) and the unbalance force
-/// m e (ω² (cos φ, sin φ) + `accel_sign` ω̇ (sin φ, −cos φ)); from the
-/// steady state at the start. The probes of `s` at every grid step from
-/// t = 0, like `run_reduced`'s.
+/// to the unbalances, with D(Ω1(t), Ω2(t)) and the forces re-evaluated
+/// every sub-step (`sub` per step of `s`'s grid) and the unbalance force
+/// m e (ω² (cos φ, sin φ) + `accel_sign` ω̇ (sin φ, −cos φ)) at its spool's
+/// angle and speed; from the steady state at the start (at Ω1 and κ Ω1).
+/// The probes of `s` at every grid step from t = 0, like `run_reduced`'s.
 fn reference_newmark(
     s: &Scenario,
     reduced: &rubsim::modal::ReducedSystem,
@@ -130,15 +140,12 @@ fn reference_newmark(
     let phi = reduced.basis();
     let w2 = reduced.omega_squared();
     let speeds = s.speeds();
-    let p = &speeds.inner;
     let force = |t: f64| -> DVector<f64> {
         let mut f = DVector::zeros(r);
         for u in &s.unbalance {
-            let angle = u.speed_factor * p.angle(t) + u.phase;
-            let (w, dw) = (
-                u.speed_factor * p.speed(t),
-                u.speed_factor * p.acceleration(t),
-            );
+            let p = speeds.of(u.spool);
+            let angle = p.angle(t) + u.phase;
+            let (w, dw) = (p.speed(t), p.acceleration(t));
             let fx = u.moment * (w * w * angle.cos() + accel_sign * dw * angle.sin());
             let fy = u.moment * (w * w * angle.sin() - accel_sign * dw * angle.cos());
             for j in 0..r {
@@ -148,7 +155,7 @@ fn reference_newmark(
         f
     };
     let damping = |t: f64| {
-        let d = reduced.damping_at(p.speed(t), s.ratio);
+        let d = reduced.damping_at_speeds(speeds.inner.speed(t), speeds.outer.speed(t));
         DMatrix::from_fn(r, r, |i, j| d[(i, j)])
     };
     // Steady state at the start speed (constant until t = 0).
@@ -250,6 +257,66 @@ fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
     assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
 }
 
+#[test]
+fn an_outer_spool_on_its_own_ramp_equals_a_newmark_integration() {
+    // The inner spool held at 1200 rpm while the outer runs 1920 → 7680
+    // rpm in 0.5 s (κ from 1.6 to 6.4): Ω̇2 = 1206 rad/s², through the
+    // modes the outer spool's gyroscopic terms move; the paper's two
+    // unbalances, the outer one turning with θ2 = ∫Ω2.
+    let outer = "kind = \"ramp\"\nfrom_rpm = 1920.0\nto_rpm = 7680.0\nstart_s = 0.0\nend_s = 0.5";
+    let text = scenario_text("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, "")
+        .replace("speed_rpm = 2400.0", "speed_rpm = 1200.0");
+    let mut s = checked(&with_outer(&text, outer));
+    assert_eq!(s.speeds().locked_ratio, None);
+    s.integration.basis_cutoff_hz = Some(250.0);
+    let reduced = rubsim::sim::default_basis(&s).unwrap();
+    let reference = reference_newmark(&s, &reduced, 8, 1.0);
+    let wrong_sign = reference_newmark(&s, &reduced, 8, -1.0);
+    let error = |tolerance: f64| {
+        let mut s = s.clone();
+        s.integration.speed_tolerance = Some(tolerance);
+        let raw = rubsim::sim::run_reduced(&s, &reduced, 0.0, false).unwrap();
+        series_difference(&raw.probes, &reference)
+    };
+    let default = rubsim::sim::scenario::DEFAULT_SPEED_TOLERANCE;
+    let (diff, finer) = (error(default), error(default / 4.0));
+    let sign = series_difference(&wrong_sign, &reference);
+    println!(
+        "outer ramp, {} modes: propagator vs Newmark {diff:.3e} of the peak ({finer:.3e} at a \
+         quarter of the tolerance); the Ω̇2 force reversed moves the reference by {sign:.3e}",
+        reduced.size(),
+    );
+    // The same bound as the inner ramp's (measured there 1.16e-4): the
+    // error is the speed tolerance's, first order in it.
+    assert!(diff < 2e-4, "{diff:.3e}");
+    assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
+    assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
+}
+
+#[test]
+fn an_outer_profile_at_kappa_times_the_inner_equals_the_locked_spools() {
+    // A run-up 1200 → 4800 rpm with the outer spool given its own table at
+    // exactly 1.6 × the inner's: the same speeds through the two-speed
+    // path (two couplings, segments cut on both spools, the rub's Newmark
+    // matrices at both speeds). The cuts and decompositions fall on the
+    // same steps, so only rounding differs (measured 2.4e-12 healthy).
+    let ramp = "kind = \"table\"\npoints = [[0.0, 1200.0], [0.5, 4800.0]]";
+    let outer = "kind = \"table\"\npoints = [[0.0, 1920.0], [0.5, 7680.0]]";
+    for (file, duration) in [
+        ("paper_fig09_healthy_k1.6.toml", 0.6),
+        ("paper_fig10_rub_k1.6.toml", 0.2),
+    ] {
+        let text = scenario_text(file, 0.2, duration, ramp);
+        let (locked, free) = (checked(&text), checked(&with_outer(&text, outer)));
+        assert_eq!(locked.speeds().locked_ratio, Some(1.6));
+        assert_eq!(free.speeds().locked_ratio, None);
+        let (a, b) = (simulate(&locked).unwrap(), simulate(&free).unwrap());
+        let diff = relative_difference(&b, &a);
+        println!("{file}, outer table at 1.6 × the inner: largest relative difference {diff:.3e}");
+        assert!(diff < 1e-9, "{file}: {diff:.3e}");
+    }
+}
+
 /// The first inner forward critical speed `rubsim campbell --ratio 1.6`
 /// reports for the built-in model (rpm): its default basis and speed grid.
 fn campbell_critical_rpm() -> f64 {
@@ -341,11 +408,28 @@ fn a_run_up_peaks_at_the_critical_speed_and_the_peak_lags_with_the_sweep_rate() 
 
 #[test]
 fn tach_pulses_count_the_integrated_revolutions() {
-    for profile in [
-        "kind = \"table\"\npoints = [[0.0, 1000.0], [1.0, 3000.0], [2.0, 2500.0]]",
-        "kind = \"drift\"\npercent = 5.0\nbandwidth_hz = 2.0\nseed = 3",
+    let own_outer = "kind = \"drift\"\npercent = 5.0\nbandwidth_hz = 2.0\nseed = 4";
+    for (profile, outer) in [
+        (
+            "kind = \"table\"\npoints = [[0.0, 1000.0], [1.0, 3000.0], [2.0, 2500.0]]",
+            "",
+        ),
+        (
+            "kind = \"drift\"\npercent = 5.0\nbandwidth_hz = 2.0\nseed = 3",
+            "",
+        ),
+        (
+            "kind = \"drift\"\npercent = 5.0\nbandwidth_hz = 2.0\nseed = 3",
+            own_outer,
+        ),
     ] {
-        let mut s = scenario("paper_fig09_healthy_k1.6.toml", 0.0, 3.0, profile);
+        let text = scenario_text("paper_fig09_healthy_k1.6.toml", 0.0, 3.0, profile);
+        let text = if outer.is_empty() {
+            text
+        } else {
+            with_outer(&text, outer)
+        };
+        let mut s = checked(&text);
         s.integration.output_rate_hz = 1024.0;
         let r = simulate(&s).unwrap();
         for (track, spool) in r.spools.iter().zip([SpoolRef::Inner, SpoolRef::Outer]) {
@@ -376,9 +460,17 @@ fn the_run_up_scenarios_sweep_0_6_to_1_4_of_the_critical_speed() {
         ("runup_healthy.toml", 0.6, 1.4),
         ("runup_rub.toml", 0.6, 1.4),
         ("coastdown_healthy.toml", 1.4, 0.6),
+        ("runup_two_spool.toml", 0.6, 1.4),
     ] {
         let s = Scenario::load(&root.join(file)).unwrap_or_else(|e| panic!("{e}"));
         let speeds = s.speeds();
+        if file == "runup_two_spool.toml" {
+            // κ falls from 1.8 to 1.45 on the outer spool's own ramp.
+            let kappa = |t: f64| speeds.outer.speed(t) / speeds.inner.speed(t);
+            assert_eq!(speeds.locked_ratio, None);
+            assert!((kappa(0.0) - 1.8).abs() < 1e-4, "{}", kappa(0.0));
+            assert!((kappa(20.0) - 1.45).abs() < 1e-4, "{}", kappa(20.0));
+        }
         let rpm = |t: f64| speeds.inner.speed(t) * 60.0 / std::f64::consts::TAU;
         let duration = s.integration.duration;
         assert!(

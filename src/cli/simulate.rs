@@ -188,7 +188,7 @@ pub fn run(a: Args) -> anyhow::Result<()> {
     if let Some(orbit) = orbit(&response) {
         save(&out("orbit.png"), &orbit)?;
     }
-    if scenario.profile.is_some() {
+    if !scenario.speeds().is_constant() {
         save(&out("waterfall.png"), &waterfall(&scenario, &response)?)?;
     }
     emit(&format!(

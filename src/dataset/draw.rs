@@ -9,6 +9,7 @@
 //! realisation), its class and fault, and its sensor noise, so no two
 //! recordings share their clean signals.
 
+use crate::dataset::param::Param;
 use std::collections::BTreeMap;
 
 use rand::RngExt;
@@ -16,9 +17,7 @@ use rand::rngs::StdRng;
 
 use super::confusers::Confuser;
 use super::engine;
-use super::scenario::{
-    CHAIN_RATE_FACTOR, DatasetScenario, OperatingDraw, Orientation, RubDraw, SensorPlacement,
-};
+use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation, RubDraw, SensorPlacement};
 use super::seeds::{Stream, rng, seed};
 use crate::input::InputError;
 use crate::sim::Scenario;
@@ -91,21 +90,26 @@ pub struct Draw {
 /// parameter keys, so their number and names never tell the class.
 pub const NOT_APPLICABLE: &str = "none";
 
-/// A recording's speed drift, from its operating stream: `None` (and no
-/// parameter) when the scenario holds the speed constant, `None` for a
-/// drawn 0 %, else a drift profile with its own seed.
+/// A recording's speed drift (`percent` and `bandwidth`, named
+/// `operating.{prefix}drift_percent` and `…_bandwidth_hz`), from its
+/// operating stream: `None` (and no parameter) when the scenario holds the
+/// speed constant (a fixed 0 %), `None` for a drawn 0 %, else a drift
+/// profile with its own seed.
 fn drift(
-    o: &OperatingDraw,
+    (percent, bandwidth, prefix): (&Param, &Param, &str),
     op: &mut StdRng,
     put: &mut impl FnMut(&str, f64) -> f64,
 ) -> Option<ProfileSpec> {
-    if !o.drifts() {
+    if *percent == Param::Fixed(0.0) {
         return None;
     }
-    let percent = put("operating.drift_percent", o.drift_percent.draw(op));
+    let percent = put(
+        &format!("operating.{prefix}drift_percent"),
+        percent.draw(op),
+    );
     let bandwidth_hz = put(
-        "operating.drift_bandwidth_hz",
-        o.drift_bandwidth_hz.draw(op),
+        &format!("operating.{prefix}drift_bandwidth_hz"),
+        bandwidth.draw(op),
     );
     let seed: u64 = op.random();
     (percent > 0.0).then_some(ProfileSpec::Drift {
@@ -161,7 +165,21 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         "operating.ratio",
         build_ratio * (1.0 + f.operating.ratio_variation.draw(&mut op)),
     );
-    let profile = drift(&f.operating, &mut op, &mut put);
+    let o = &f.operating;
+    let profile = drift(
+        (&o.drift_percent, &o.drift_bandwidth_hz, ""),
+        &mut op,
+        &mut put,
+    );
+    let outer_profile = drift(
+        (
+            &o.outer_drift_percent,
+            &o.outer_drift_bandwidth_hz,
+            "outer_",
+        ),
+        &mut op,
+        &mut put,
+    );
     let chains = (f.sensors.iter().enumerate())
         .map(|(k, s)| sensor_chain(f.seed, build, k as u64, s, &mut params))
         .collect();
@@ -197,6 +215,7 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
             speed_rpm: Some(speed_rpm),
             ratio,
             profile,
+            outer_profile,
         },
         unbalance,
         tones,

@@ -167,13 +167,19 @@ pub struct OperatingDraw {
         skip_serializing_if = "is_default_drift_bandwidth"
     )]
     pub drift_bandwidth_hz: Param,
-}
-
-impl OperatingDraw {
-    /// Whether recordings may drift (a drift percent other than a fixed 0).
-    pub fn drifts(&self) -> bool {
-        !is_zero(&self.drift_percent)
-    }
+    /// RMS of the outer spool's own drift within a recording (percent of
+    /// its speed, 0 to 10), drawn per recording: the outer spool then
+    /// drifts around κ × Ω1 on its own (`[operating.outer_profile]`), so
+    /// κ wanders too. Default 0: the outer spool locked to the inner at κ.
+    #[serde(default = "zero", skip_serializing_if = "is_zero")]
+    pub outer_drift_percent: Param,
+    /// Highest frequency of the outer spool's drift (Hz, > 0), drawn per
+    /// recording. Default 0.5 Hz.
+    #[serde(
+        default = "default_drift_bandwidth",
+        skip_serializing_if = "is_default_drift_bandwidth"
+    )]
+    pub outer_drift_bandwidth_hz: Param,
 }
 
 fn zero() -> Param {
@@ -426,20 +432,29 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
     ] {
         p.check(&c, name, -0.5, 0.5, "a relative offset from -0.5 to 0.5")?;
     }
-    f.operating.drift_percent.check(
-        &c,
-        "operating.drift_percent",
-        0.0,
-        10.0,
-        "0 to 10 (percent of the speed)",
-    )?;
-    f.operating.drift_bandwidth_hz.check(
-        &c,
-        "operating.drift_bandwidth_hz",
-        1e-3,
-        100.0,
-        "1e-3 to 100 (Hz)",
-    )?;
+    for prefix in ["", "outer_"] {
+        let (percent, bandwidth) = match prefix {
+            "" => (&f.operating.drift_percent, &f.operating.drift_bandwidth_hz),
+            _ => (
+                &f.operating.outer_drift_percent,
+                &f.operating.outer_drift_bandwidth_hz,
+            ),
+        };
+        percent.check(
+            &c,
+            &format!("operating.{prefix}drift_percent"),
+            0.0,
+            10.0,
+            "0 to 10 (percent of the speed)",
+        )?;
+        bandwidth.check(
+            &c,
+            &format!("operating.{prefix}drift_bandwidth_hz"),
+            1e-3,
+            100.0,
+            "1e-3 to 100 (Hz)",
+        )?;
+    }
     c.within(
         "max_clipped_fraction",
         f.max_clipped_fraction,

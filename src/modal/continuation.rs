@@ -2,7 +2,9 @@
 //! decomposition. The reduced state matrix is affine in the inner speed,
 //! A(Ω) = A(Ω₀) + δ A₁ with δ = Ω − Ω₀ and A₁ = [[0, 0], [0, −G]]
 //! (G = G_inner + κ G_outer), so in the modes V₀ at Ω₀ it reads
-//! Λ₀ + δ C with C = V₀⁻¹ A₁ V₀: diagonal plus a small coupling. Its
+//! Λ₀ + δ C with C = V₀⁻¹ A₁ V₀: diagonal plus a small coupling. With the
+//! outer spool on its own profile the matrix is affine in both speeds,
+//! δ C = δ₁ C₁ + δ₂ C₂ (C₁ of G_inner, C₂ of G_outer). Its
 //! eigenvalues to second order and eigenvectors to first order in δ,
 //! W = I + P with P_ji = δ C_ji / (D_i − D_j) (D = Λ₀ + δ diag C), cost
 //! O(n²) where a decomposition costs O(n³) (12 ms at 184 states). The
@@ -55,10 +57,11 @@ impl Modes for ComplexModes {
 #[derive(Debug)]
 pub struct Anchor {
     modes: ComplexModes,
-    /// Ω₀ (rad/s).
-    speed: f64,
-    /// C (2r × 2r, dimensionless: per rad/s of δ, 1/s per rad/s).
-    coupling: Mat<c64>,
+    /// The speeds the modes move with (rad/s) at the anchor: Ω₀ with the
+    /// outer spool locked to it, (Ω1₀, Ω2₀) with each spool its own.
+    speeds: Vec<f64>,
+    /// C per speed of `speeds` (2r × 2r, per rad/s of its δ, 1/s per rad/s).
+    couplings: Vec<Mat<c64>>,
     /// Each complex pair's upper member with its conjugate's index, and
     /// each real mode alone.
     pairs: Vec<(usize, Option<usize>)>,
@@ -77,7 +80,7 @@ impl Anchor {
     /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(500.0)).unwrap();
     /// let anchor = Arc::new(Anchor::new(&reduced, 300.0, 1.6).unwrap());
     /// // 1 rad/s on, the continued eigenvalues match a new decomposition.
-    /// let near = Anchor::near(&anchor, 301.0, 0.05).unwrap();
+    /// let near = Anchor::near(&anchor, &[301.0], 0.05).unwrap();
     /// let exact = ComplexModes::new(&reduced, 301.0, 1.6).unwrap();
     /// for l in near.eigenvalues() {
     ///     let closest = exact.eigenvalues().iter().map(|e| (e - l).norm()).fold(f64::MAX, f64::min);
@@ -86,40 +89,72 @@ impl Anchor {
     /// ```
     pub fn new(reduced: &ReducedSystem, speed: f64, ratio: f64) -> Result<Anchor, StateSpaceError> {
         let modes = ComplexModes::new_sequential(reduced, speed, ratio)?;
-        let r = reduced.size();
-        let n = 2 * r;
-        let g = reduced.gyroscopic(ratio);
-        let (v, w) = (modes.state_vectors(), modes.state_inverse());
-        // A₁ V₀ has rows −G V₀_vel in its velocity half, so
-        // C = −(V₀⁻¹)_{·,vel} G V₀_vel.
-        let g_v = Mat::<c64>::from_fn(r, n, |i, k| {
-            (0..r).map(|j| v[(r + j, k)] * g[(i, j)]).sum::<c64>()
-        });
-        let w_vel = w.get(.., r..n);
-        let coupling = -(w_vel * &g_v);
+        let coupling = coupling(reduced, &modes, &reduced.gyroscopic(ratio));
         Ok(Anchor {
             pairs: conjugate_pairs(modes.eigenvalues()),
             modes,
-            speed,
-            coupling,
+            speeds: vec![speed],
+            couplings: vec![coupling],
         })
     }
 
-    /// The modes at `speed` (rad/s) continued from `anchor`, or `None` when
-    /// the largest mixing coefficient ε = max |P_ji| would pass `limit` (or
-    /// two modes the step couples share an eigenvalue): then decompose anew.
-    pub fn near(anchor: &Arc<Anchor>, speed: f64, limit: f64) -> Option<NearModes> {
-        let delta = speed - anchor.speed;
+    /// Decomposes `reduced` at inner and outer speeds Ω1, Ω2 (rad/s),
+    /// each spool its own, and forms the couplings of both.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use rubsim::fe::SystemMatrices;
+    /// use rubsim::modal::{Anchor, Basis, ComplexModes, Modes, ReducedSystem};
+    /// let model = rubsim::model::Model::from_toml(
+    ///     rubsim::cli::DEFAULT_MODEL, std::path::Path::new("drbc.toml")).unwrap();
+    /// let reduced = ReducedSystem::new(&SystemMatrices::assemble(&model), Basis::Cutoff(500.0)).unwrap();
+    /// let anchor = Arc::new(Anchor::free(&reduced, [300.0, 480.0]).unwrap());
+    /// // The outer spool 2 rad/s faster, the inner 1 rad/s slower.
+    /// let near = Anchor::near(&anchor, &[299.0, 482.0], 0.05).unwrap();
+    /// let exact = ComplexModes::new_sequential_at_speeds(&reduced, 299.0, 482.0).unwrap();
+    /// for l in near.eigenvalues() {
+    ///     let closest = exact.eigenvalues().iter().map(|e| (e - l).norm()).fold(f64::MAX, f64::min);
+    ///     assert!(closest < 1e-6 * l.norm());
+    /// }
+    /// ```
+    pub fn free(reduced: &ReducedSystem, speeds: [f64; 2]) -> Result<Anchor, StateSpaceError> {
+        let modes = ComplexModes::new_sequential_at_speeds(reduced, speeds[0], speeds[1])?;
+        let couplings = (reduced.gyroscopic_per_spool().iter())
+            .map(|g| coupling(reduced, &modes, g))
+            .collect();
+        Ok(Anchor {
+            pairs: conjugate_pairs(modes.eigenvalues()),
+            modes,
+            speeds: speeds.to_vec(),
+            couplings,
+        })
+    }
+
+    /// The modes at `speeds` (rad/s: as many as the anchor's, Ω1 or (Ω1,
+    /// Ω2)) continued from `anchor`, or `None` when the largest mixing
+    /// coefficient ε = max |P_ji| would pass `limit` (or two modes the step
+    /// couples share an eigenvalue): then decompose anew.
+    pub fn near(anchor: &Arc<Anchor>, speeds: &[f64], limit: f64) -> Option<NearModes> {
+        let deltas: Vec<f64> = (speeds.iter().zip(&anchor.speeds))
+            .map(|(s, s0)| s - s0)
+            .collect();
         let lambda = anchor.modes.eigenvalues();
         let n = lambda.len();
-        let c = &anchor.coupling;
-        let d: Vec<c64> = (0..n).map(|i| lambda[i] + c[(i, i)] * delta).collect();
+        let cs = &anchor.couplings;
+        // δ C_ji summed over the speeds (one term when locked).
+        let step = |j: usize, i: usize| -> c64 {
+            let mut e = cs[0][(j, i)] * deltas[0];
+            for (c, delta) in cs.iter().zip(&deltas).skip(1) {
+                e += c[(j, i)] * delta;
+            }
+            e
+        };
+        let d: Vec<c64> = (0..n).map(|i| lambda[i] + step(i, i)).collect();
         let mut mixing = vec![c64::new(0.0, 0.0); n * n];
         let bound = limit * limit;
         for (i, column) in mixing.chunks_exact_mut(n).enumerate() {
-            let coupling = c.col(i);
             for (j, p) in column.iter_mut().enumerate().filter(|&(j, _)| j != i) {
-                let e = coupling[j] * delta;
+                let e = step(j, i);
                 if e != c64::new(0.0, 0.0) {
                     *p = e / (d[i] - d[j]);
                     // A NaN (equal eigenvalues) declines too.
@@ -129,11 +164,17 @@ impl Anchor {
                 }
             }
         }
-        // μ_i = D_i + Σ_j E_ij E_ji / (D_i − D_j) = D_i + Σ_j E_ij P_ji.
+        // μ_i = D_i + Σ_j E_ij E_ji / (D_i − D_j) = D_i + Σ_j E_ij P_ji,
+        // E = Σ δ C.
         let eigenvalues = (0..n)
             .map(|i| {
                 let column = &mixing[i * n..(i + 1) * n];
-                d[i] + (0..n).map(|j| c[(i, j)] * column[j]).sum::<c64>() * delta
+                let along = |c: &Mat<c64>| (0..n).map(|j| c[(i, j)] * column[j]).sum::<c64>();
+                let mut shift = along(&cs[0]) * deltas[0];
+                for (c, delta) in cs.iter().zip(&deltas).skip(1) {
+                    shift += along(c) * delta;
+                }
+                d[i] + shift
             })
             .collect();
         Some(NearModes {
@@ -152,6 +193,21 @@ impl Anchor {
             mixing: vec![c64::new(0.0, 0.0); n * n],
         }
     }
+}
+
+/// C = V₀⁻¹ A₁ V₀ of the modes `modes` for the gyroscopic direction `g`
+/// (A₁ = [[0, 0], [0, −g]]).
+fn coupling(reduced: &ReducedSystem, modes: &ComplexModes, g: &Mat<f64>) -> Mat<c64> {
+    let r = reduced.size();
+    let n = 2 * r;
+    let (v, w) = (modes.state_vectors(), modes.state_inverse());
+    // A₁ V₀ has rows −g V₀_vel in its velocity half, so
+    // C = −(V₀⁻¹)_{·,vel} g V₀_vel.
+    let g_v = Mat::<c64>::from_fn(r, n, |i, k| {
+        (0..r).map(|j| v[(r + j, k)] * g[(i, j)]).sum::<c64>()
+    });
+    let w_vel = w.get(.., r..n);
+    -(w_vel * &g_v)
 }
 
 /// The conjugate pairs of a real system's eigenvalues as
@@ -333,7 +389,7 @@ mod tests {
         let reduced = reduced();
         let anchor = Arc::new(Anchor::new(&reduced, 330.0, 1.6).unwrap());
         let error = |delta: f64| {
-            let near = Anchor::near(&anchor, 330.0 + delta, 0.01).unwrap();
+            let near = Anchor::near(&anchor, &[330.0 + delta], 0.01).unwrap();
             let exact = ComplexModes::new(&reduced, 330.0 + delta, 1.6).unwrap();
             let frozen = eigenvalue_error(anchor.modes.eigenvalues(), &exact);
             (eigenvalue_error(near.eigenvalues(), &exact), frozen)
@@ -370,7 +426,7 @@ mod tests {
                 .sum()
         };
         let error = |delta: f64| {
-            let near = Anchor::near(&anchor, 330.0 + delta, 0.01).unwrap();
+            let near = Anchor::near(&anchor, &[330.0 + delta], 0.01).unwrap();
             let exact = ComplexModes::new(&reduced, 330.0 + delta, 1.6).unwrap();
             let mut peaks: Vec<f64> = (exact.eigenvalues().iter())
                 .filter(|l| l.im > 0.0)

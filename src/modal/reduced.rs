@@ -155,7 +155,19 @@ impl ReducedSystem {
     /// Projected damping Φ_rᵀ (C + Ω1 G_inner + Ω2 G_outer) Φ_r at inner
     /// speed Ω1 (rad/s) and ratio κ (1/s, mass-normalised).
     pub fn damping_at(&self, omega_inner: f64, ratio: f64) -> Mat<f64> {
-        &self.damping + omega_inner * &self.gyro_inner + (ratio * omega_inner) * &self.gyro_outer
+        self.damping_at_speeds(omega_inner, ratio * omega_inner)
+    }
+
+    /// Projected damping at inner and outer speeds Ω1, Ω2 (rad/s) each
+    /// its own (1/s, mass-normalised).
+    pub fn damping_at_speeds(&self, omega_inner: f64, omega_outer: f64) -> Mat<f64> {
+        &self.damping + omega_inner * &self.gyro_inner + omega_outer * &self.gyro_outer
+    }
+
+    /// The projected gyroscopic matrices Φ_rᵀ G_inner Φ_r and Φ_rᵀ G_outer
+    /// Φ_r (per rad/s of each spool's speed, mass-normalised).
+    pub fn gyroscopic_per_spool(&self) -> [&Mat<f64>; 2] {
+        [&self.gyro_inner, &self.gyro_outer]
     }
 
     /// Projected gyroscopic matrix Φ_rᵀ (G_inner + κ G_outer) Φ_r per rad/s
@@ -216,8 +228,14 @@ impl ReducedSystem {
     /// (rad/s) and ratio κ: ż = A z + [0, f], with S = diag(max(ω_r, 1 rad/s))
     /// so both halves of the state have one magnitude (see the module doc).
     pub fn state_matrix(&self, omega_inner: f64, ratio: f64) -> Mat<f64> {
+        self.state_matrix_at_speeds(omega_inner, ratio * omega_inner)
+    }
+
+    /// [`Self::state_matrix`] at inner and outer speeds Ω1, Ω2 (rad/s)
+    /// each its own.
+    pub fn state_matrix_at_speeds(&self, omega_inner: f64, omega_outer: f64) -> Mat<f64> {
         let r = self.size();
-        let d = self.damping_at(omega_inner, ratio);
+        let d = self.damping_at_speeds(omega_inner, omega_outer);
         Mat::from_fn(2 * r, 2 * r, |i, j| match (i < r, j < r) {
             (true, true) => 0.0,
             (true, false) => {

@@ -95,10 +95,20 @@ impl ComplexModes {
         omega_inner: f64,
         ratio: f64,
     ) -> Result<ComplexModes, StateSpaceError> {
+        Self::new_sequential_at_speeds(reduced, omega_inner, ratio * omega_inner)
+    }
+
+    /// [`Self::new_sequential`] at inner and outer speeds Ω1, Ω2 (rad/s)
+    /// each its own.
+    pub fn new_sequential_at_speeds(
+        reduced: &ReducedSystem,
+        omega_inner: f64,
+        omega_outer: f64,
+    ) -> Result<ComplexModes, StateSpaceError> {
         use faer::dyn_stack::{MemBuffer, MemStack};
         use faer::linalg::evd::{ComputeEigenvectors, evd_real, evd_scratch};
         let fail = StateSpaceError::at(omega_inner);
-        let a = reduced.state_matrix(omega_inner, ratio);
+        let a = reduced.state_matrix_at_speeds(omega_inner, omega_outer);
         let n = a.nrows();
         let (mut u, mut re, mut im) = (Mat::<f64>::zeros(n, n), Diag::zeros(n), Diag::zeros(n));
         let scratch = evd_scratch::<f64>(

@@ -24,6 +24,27 @@ pub enum SpoolRef {
 }
 
 impl SpoolRef {
+    /// The spool of a model's rotor.
+    pub fn of_spool(spool: crate::model::Spool) -> SpoolRef {
+        match spool {
+            crate::model::Spool::Inner => SpoolRef::Inner,
+            crate::model::Spool::Outer => SpoolRef::Outer,
+        }
+    }
+
+    /// The spool a node turns with, `None` off the rotors.
+    pub fn of_node(model: &Model, node: usize) -> Option<SpoolRef> {
+        model.component_of(node).spool.map(SpoolRef::of_spool)
+    }
+
+    /// `order` times this spool's angle as multiples of (θ1, θ2).
+    pub fn orders(self, order: f64) -> [f64; 2] {
+        match self {
+            SpoolRef::Inner => [order, 0.0],
+            SpoolRef::Outer => [0.0, order],
+        }
+    }
+
     /// Speed of this spool relative to Ω1 (1): 1 or κ.
     pub fn factor(self, ratio: f64) -> f64 {
         match self {
@@ -139,8 +160,7 @@ pub struct BowSpec {
     pub phase_deg: f64,
 }
 
-/// A bow, checked: its elastic force phasor (F̂ at unit speed factor), the
-/// spool's speed factor.
+/// A bow, checked: its elastic force phasor turns with its rotor's spool.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bow {
     /// Component index.
@@ -149,16 +169,17 @@ pub struct Bow {
     pub amplitude: f64,
     /// Phase (rad).
     pub phase: f64,
-    /// Ω_spool / Ω1.
-    pub speed_factor: f64,
+    /// The spool of the bowed rotor.
+    pub spool: SpoolRef,
 }
 
 impl Bow {
     /// The bow's 1× force: Re(F̂ e^{iΩt}) on every DOF of its rotor, F̂ =
     /// K_shaft û with û = a sin(π (z − z0)/L) e^{iφ} (x), −i times that
     /// (y, a forward-turning bow) and the matching rotations (θb = dx/dz,
-    /// θa = −dy/dz in this model's convention).
-    pub fn phasor(&self, model: &Model, spin: f64) -> Phasor {
+    /// θa = −dy/dz in this model's convention), Ω = `omega` (rad/s, its
+    /// spool's speed).
+    pub fn phasor(&self, model: &Model, omega: f64) -> Phasor {
         let comp = &model.components[self.component];
         let nodes: Vec<usize> = comp.nodes().collect();
         let (z0, z1) = (
@@ -187,7 +208,7 @@ impl Bow {
             }
         }
         Phasor {
-            omega: self.speed_factor * spin,
+            omega,
             forces: force
                 .into_iter()
                 .enumerate()
@@ -197,12 +218,11 @@ impl Bow {
     }
 }
 
-/// Checks the `[[bows]]` of a scenario at speed ratio κ.
+/// Checks the `[[bows]]` of a scenario.
 pub(crate) fn check_bows(
     c: &Checker,
     specs: &[BowSpec],
     model: &Model,
-    ratio: f64,
 ) -> Result<Vec<Bow>, InputError> {
     specs
         .iter()
@@ -235,10 +255,7 @@ pub(crate) fn check_bows(
                 component,
                 amplitude: b.amplitude,
                 phase: b.phase_deg.to_radians(),
-                speed_factor: match spool {
-                    crate::model::Spool::Inner => 1.0,
-                    crate::model::Spool::Outer => ratio,
-                },
+                spool: SpoolRef::of_spool(spool),
             })
         })
         .collect()
@@ -377,6 +394,22 @@ impl Tone {
                 self.direction,
             ),
         ]
+    }
+
+    /// The multiples of (θ1, θ2) each of [`Self::phasors`] turns with:
+    /// the carrier's of its spool, a sideband's the carrier's ± the
+    /// modulation's (for spools each on its own speed profile).
+    pub fn spool_orders(&self) -> Vec<[f64; 2]> {
+        let carrier = self.spool.orders(self.order);
+        let Some(m) = self.modulation else {
+            return vec![carrier];
+        };
+        let side = m.spool.orders(m.order);
+        let (plus, minus) = (
+            [carrier[0] + side[0], carrier[1] + side[1]],
+            [carrier[0] - side[0], carrier[1] - side[1]],
+        );
+        vec![carrier, plus, minus]
     }
 }
 

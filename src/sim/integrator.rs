@@ -96,12 +96,16 @@ impl StepPlan {
 /// and after: it sets the step that resolves the blades' passage through a
 /// dent (the scenario's speed when it is constant).
 fn top_speed(s: &Scenario, pad: f64) -> f64 {
+    top_speeds(s, pad)[0]
+}
+
+/// The highest inner and outer speeds (rad/s) over a run with `pad` (s)
+/// before and after: the tolerances of the speed segments scale with them.
+fn top_speeds(s: &Scenario, pad: f64) -> [f64; 2] {
     let g = &s.integration;
     let margin = pad + 1.0 / g.output_rate_hz;
-    s.speeds()
-        .inner
-        .range(-g.settle - margin, g.duration + margin)
-        .1
+    let speeds = s.speeds();
+    [&speeds.inner, &speeds.outer].map(|p| p.range(-g.settle - margin, g.duration + margin).1)
 }
 
 /// What a run produced, at the internal rate.
@@ -198,11 +202,10 @@ impl Effective {
         reduced: &ReducedSystem,
         scheme: Scheme,
         elements: &[Element],
-        speed: f64,
-        ratio: f64,
+        [inner, outer]: [f64; 2],
     ) -> Effective {
         let r = reduced.size();
-        let d = reduced.damping_at(speed, ratio);
+        let d = reduced.damping_at_speeds(inner, outer);
         let omega_sq = reduced.omega_squared();
         let (mass, damping, stiffness) = scheme.effective();
         let s = DMatrix::from_fn(r, r, |i, j| {
@@ -329,12 +332,14 @@ impl<'a> Integrator<'a> {
             segments: vec![Segment {
                 first_step: 0,
                 speed: scenario.spin,
+                outer_speed: scenario.ratio * scenario.spin,
             }],
             reduced,
         };
         if !integrator.speeds.is_constant() {
-            let tolerance = scenario.integration.speed_tolerance() * top_speed(scenario, 0.0);
-            integrator.segments = segments(&integrator.speeds.inner, integrator.grid(), tolerance);
+            let tolerance =
+                top_speeds(scenario, 0.0).map(|w| scenario.integration.speed_tolerance() * w);
+            integrator.segments = segments(&integrator.speeds, integrator.grid(), tolerance);
         }
         integrator
     }
@@ -345,8 +350,7 @@ impl<'a> Integrator<'a> {
             self.reduced,
             self.scheme,
             &self.elements,
-            self.segments[k].speed,
-            self.scenario.ratio,
+            [self.segments[k].speed, self.segments[k].outer_speed],
         )
     }
 

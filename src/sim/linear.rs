@@ -66,7 +66,7 @@ const REANCHOR: usize = 1024;
 /// forces.
 pub fn phasors(s: &Scenario) -> Vec<Phasor> {
     let unbalance = s.unbalance.iter().map(|u| {
-        let w = u.speed_factor * s.spin;
+        let w = u.spool.factor(s.ratio) * s.spin;
         Phasor::new(
             u.node,
             w,
@@ -85,7 +85,10 @@ pub fn phasors(s: &Scenario) -> Vec<Phasor> {
                 .map(|d| (DOF_PER_NODE * m.node + d, Complex::new(m.preload[d], 0.0)))
                 .collect(),
         });
-    let bows = s.bows.iter().map(|b| b.phasor(&s.model, s.spin));
+    let bows = s
+        .bows
+        .iter()
+        .map(|b| b.phasor(&s.model, b.spool.factor(s.ratio) * s.spin));
     unbalance.chain(tones).chain(preloads).chain(bows).collect()
 }
 
@@ -193,7 +196,7 @@ pub fn response(
     if s.integration.initial_state == InitialState::Rest {
         add_free_response(s, reduced, grid, outputs, &mut series, &steady)?;
     }
-    add_spectral_response(s, reduced, grid, outputs, s.spin, &mut series)?;
+    add_spectral_response(s, reduced, grid, outputs, (s.spin, s.ratio), &mut series)?;
     Ok(series)
 }
 
@@ -277,13 +280,14 @@ fn smooth_length(n: usize) -> usize {
 }
 
 /// Adds the response to the background and transient forces, if any, at
-/// inner speed `spin` (rad/s) ([`spectral_response`]) to `series`.
+/// inner speed Ω1 (rad/s) and ratio κ `spin` ([`spectral_response`]) to
+/// `series`.
 pub(crate) fn add_spectral_response(
     s: &Scenario,
     reduced: &ReducedSystem,
     grid: Grid,
     outputs: &[Output],
-    spin: f64,
+    spin: (f64, f64),
     series: &mut [Vec<f64>],
 ) -> Result<(), SimError> {
     if s.background.is_empty() && s.transients.is_empty() {
@@ -300,7 +304,7 @@ pub(crate) fn add_spectral_response(
 /// transformed) on a periodic grid of a smooth length ≥ `grid.len` at
 /// `grid.dt` (its sample 0 at grid sample 0), so it is their exact periodic
 /// steady state, bin by bin Y(f_k) = Σ_j H_j(f_k) X_j,k with H from the
-/// complex modes at inner speed `spin` (rad/s) and the scenario's κ.
+/// complex modes at inner speed Ω1 (rad/s) and ratio κ `spin`.
 /// Transients are kept up to the output Nyquist frequency (the recording
 /// holds nothing above it); a transient's response that runs past the end
 /// of the grid wraps to its start, inside the settling.
@@ -309,7 +313,7 @@ pub(crate) fn spectral_response(
     reduced: &ReducedSystem,
     grid: Grid,
     outputs: &[Output],
-    spin: f64,
+    (spin, ratio): (f64, f64),
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let len = smooth_length(grid.len);
     let mut bins = ForceSpectra::band(&s.background, len, grid.dt);
@@ -319,13 +323,13 @@ pub(crate) fn spectral_response(
     }
     let mut spectra = ForceSpectra::new(len, grid.dt, bins);
     spectra.add_background(&s.background);
-    let inner = s.speeds().inner;
+    let speeds = s.speeds();
     for t in &s.transients {
-        for (dof, series) in t.forces(&inner, grid.first_time, grid.dt, len) {
+        for (dof, series) in t.forces(&speeds, grid.first_time, grid.dt, len) {
             spectra.add_series(dof, &series);
         }
     }
-    let modes = ComplexModes::new(reduced, spin, s.ratio)
+    let modes = ComplexModes::new(reduced, spin, ratio)
         .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
     let phi = reduced.basis();
     let participation: Vec<Vec<Complex<f64>>> = (spectra.inputs.iter())

@@ -2,8 +2,9 @@
 //! `sim::linear` needs one speed, so here the response is propagated step
 //! by step in the complex state-space modes of the reduced system
 //! (`ComplexModes`: diagonal). The speed is taken piecewise constant: the
-//! run is cut into [`Segment`]s over which Ω1 stays within a tolerance of
-//! the segment's reference speed, the modes are re-derived at each
+//! run is cut into [`Segment`]s over which Ω1 (and Ω2, when the outer
+//! spool has its own profile) stays within a tolerance of the segment's
+//! reference speed, the modes are re-derived at each
 //! (continued from the last decomposition while they can be:
 //! `modal::continuation`), and the state crosses from one set of modes to
 //! the next through the physical state z = [S q, q̇] (η' = V'⁻¹ V η). The
@@ -24,10 +25,10 @@
 use nalgebra::Complex;
 
 use super::SimError;
-use super::excitation::{ForceDirection, Phasor};
+use super::excitation::{ForceDirection, Phasor, SpoolRef};
 use super::linear::{Grid, Output};
 use super::scenario::{InitialState, Quantity, Scenario};
-use super::speed::SpeedProfile;
+use super::speed::{SpeedProfile, SpoolSpeeds};
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -45,108 +46,167 @@ pub struct Segment {
     /// mid-step speeds, so a segment of a steady ramp is centred and a long
     /// hold is run at its own speed.
     pub speed: f64,
+    /// Reference outer speed Ω2 (rad/s): κ × `speed` with the outer spool
+    /// locked to the inner, else its own mean as for `speed`.
+    pub outer_speed: f64,
+}
+
+impl Segment {
+    /// The speeds the modes move with (rad/s): Ω1 with the outer spool
+    /// locked to it, else (Ω1, Ω2) (`Anchor::near`).
+    pub fn coordinates(&self, speeds: &SpoolSpeeds) -> Vec<f64> {
+        match speeds.locked_ratio {
+            Some(_) => vec![self.speed],
+            None => vec![self.speed, self.outer_speed],
+        }
+    }
 }
 
 /// Cuts the steps of `grid` (step k from `first_time + (k − 1) dt` to
-/// `first_time + k dt`, s) into segments whose inner speeds span at most
-/// 2 × `tolerance` (rad/s): every step's speed is within 2 × `tolerance`
-/// of its segment's reference, and within `tolerance` on a steady ramp.
+/// `first_time + k dt`, s) into segments whose spool speeds span at most
+/// 2 × their `tolerance` (rad/s; inner, outer): every step's speed is
+/// within 2 × the tolerance of its segment's reference, and within it on a
+/// steady ramp. A locked outer spool moves with the inner (its tolerance
+/// is not used).
 ///
 /// ```
 /// use rubsim::sim::linear::Grid;
 /// use rubsim::sim::propagate::segments;
-/// use rubsim::sim::speed::SpeedProfile;
+/// use rubsim::sim::speed::{SpeedProfile, SpoolSpeeds};
 /// // 100 → 200 rad/s over 1 s in 1 ms steps, re-derived every 1 rad/s.
 /// let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
 /// let grid = Grid { first_time: 0.001, dt: 0.001, len: 1000 };
-/// let cut = segments(&ramp, grid, 0.5);
+/// let cut = segments(&SpoolSpeeds::at_ratio(ramp.clone(), 1.5), grid, [0.5, 0.75]);
 /// assert_eq!(cut.len(), 100);
 /// assert!((cut[0].speed - 100.5).abs() < 1e-9);
+/// assert!((cut[0].outer_speed - 150.75).abs() < 1e-9);
+/// // The outer spool held at 150 rad/s: it never cuts, the inner does.
+/// let held = SpoolSpeeds::free(ramp, SpeedProfile::table(vec![(0.0, 150.0)]));
+/// assert_eq!(segments(&held, grid, [0.5, 0.75]).len(), 100);
 /// ```
-pub fn segments(profile: &SpeedProfile, grid: Grid, tolerance: f64) -> Vec<Segment> {
-    let width = 2.0 * tolerance;
-    let at = |k: usize| profile.speed(grid.first_time + (k as f64 - 1.0) * grid.dt);
-    let mid = |k: usize| profile.speed(grid.first_time + (k as f64 - 0.5) * grid.dt);
-    let mut out = Vec::new();
-    let (mut first, mut lo, mut hi, mut sum) = (0, at(0), at(0), 0.0);
-    for k in 0..grid.len {
-        let w = at(k + 1);
-        if w.max(hi) - w.min(lo) > width && k > first {
-            out.push(Segment {
-                first_step: first,
-                speed: sum / (k - first) as f64,
-            });
-            (first, lo, hi, sum) = (k, at(k), at(k), 0.0);
+pub fn segments(speeds: &SpoolSpeeds, grid: Grid, tolerance: [f64; 2]) -> Vec<Segment> {
+    let spools: &[&SpeedProfile] = match speeds.locked_ratio {
+        Some(_) => &[&speeds.inner],
+        None => &[&speeds.inner, &speeds.outer],
+    };
+    let at = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 1.0) * grid.dt);
+    let mid = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 0.5) * grid.dt);
+    // Per spool: the lowest and highest speed so far and the sum of the
+    // mid-step speeds.
+    let open = |k: usize| -> Vec<(f64, f64, f64)> {
+        spools.iter().map(|p| (at(p, k), at(p, k), 0.0)).collect()
+    };
+    let segment = |first: usize, end: usize, spans: &[(f64, f64, f64)]| {
+        let mean = |s: usize| spans[s].2 / (end - first).max(1) as f64;
+        let speed = mean(0);
+        Segment {
+            first_step: first,
+            speed,
+            outer_speed: match speeds.locked_ratio {
+                Some(ratio) => ratio * speed,
+                None => mean(1),
+            },
         }
-        (lo, hi, sum) = (lo.min(w), hi.max(w), sum + mid(k));
+    };
+    let mut out = Vec::new();
+    let (mut first, mut spans) = (0, open(0));
+    for k in 0..grid.len {
+        let w: Vec<f64> = spools.iter().map(|p| at(p, k + 1)).collect();
+        let wide = (spans.iter().zip(&w).zip(tolerance))
+            .any(|((&(lo, hi, _), &w), tol)| w.max(hi) - w.min(lo) > 2.0 * tol);
+        if wide && k > first {
+            out.push(segment(first, k, &spans));
+            (first, spans) = (k, open(k));
+        }
+        for ((span, w), p) in spans.iter_mut().zip(w).zip(spools) {
+            *span = (span.0.min(w), span.1.max(w), span.2 + mid(p, k));
+        }
     }
-    out.push(Segment {
-        first_step: first,
-        speed: sum / (grid.len - first).max(1) as f64,
-    });
+    out.push(segment(first, grid.len, &spans));
     out
 }
 
-/// A force locked to the inner spool's angle: Re(F̂ a(t) e^{i·order·θ1(t)})
-/// on a set of DOF, with a(t) = ω² − iω̇ (ω = order Ω1) for an unbalance
-/// (its centrifugal and angular-acceleration parts:
+/// A force locked to the spools' angles: Re(F̂ a(t) e^{i(n1 θ1(t) + n2
+/// θ2(t))}) on a set of DOF, with a(t) = ω² − iω̇ (ω = n1 Ω1 + n2 Ω2) for
+/// an unbalance (its centrifugal and angular-acceleration parts:
 /// m e (ω² (cos φ, sin φ) + ω̇ (sin φ, −cos φ)) for a mass at angle φ) and
-/// a = 1 otherwise.
+/// a = 1 otherwise. With the outer spool locked to the inner (θ2 = κ θ1)
+/// every force is written on θ1 alone (n2 = 0).
 #[derive(Debug, Clone)]
 pub(crate) struct LockedForce {
     /// (global DOF, F̂ (N, or kg·m for an unbalance)) pairs.
     pub forces: Vec<(usize, C)>,
-    /// Multiple of the inner spool's angle (1).
-    pub order: f64,
+    /// Multiples (n1, n2) of the inner and outer spools' angles (1).
+    pub orders: [f64; 2],
     /// Whether a(t) = ω² − iω̇ (an unbalance).
     pub inertial: bool,
 }
 
 impl LockedForce {
-    /// a(t) e^{i·order·θ1(t)} (1/s² for an unbalance, else 1), from
-    /// (θ1, Ω1, Ω̇1) at t ([`SpeedProfile::state`]).
-    fn amplitude(&self, (angle, speed, acceleration): (f64, f64, f64)) -> C {
-        let phase = C::from_polar(1.0, self.order * angle);
+    /// a(t) e^{i(n1 θ1 + n2 θ2)} (1/s² for an unbalance, else 1), from
+    /// each spool's (θ, Ω, Ω̇) at t ([`SpeedProfile::state`]).
+    fn amplitude(&self, states: &[(f64, f64, f64); 2]) -> C {
+        let [(a1, w1, d1), (a2, w2, d2)] = *states;
+        let [n1, n2] = self.orders;
+        let phase = C::from_polar(1.0, n1 * a1 + n2 * a2);
         if self.inertial {
-            let w = self.order * speed;
-            phase * C::new(w * w, -self.order * acceleration)
+            let w = n1 * w1 + n2 * w2;
+            phase * C::new(w * w, -(n1 * d1 + n2 * d2))
         } else {
             phase
         }
     }
+
+    /// Its frequency ν (rad/s) at inner and outer speeds Ω1, Ω2 (rad/s).
+    fn frequency(&self, [w1, w2]: [f64; 2]) -> f64 {
+        self.orders[0] * w1 + self.orders[1] * w2
+    }
 }
 
-/// Every speed-locked force of `s`, its speed ratio κ constant: the
-/// unbalances, the tones (and their sidebands), the loose mounts' static
-/// loads (order 0) and the bows.
+/// Every speed-locked force of `s`: the unbalances, the tones (and their
+/// sidebands), the loose mounts' static loads (order 0) and the bows. With
+/// the outer spool locked to the inner at κ an outer-spool force turns
+/// with κ θ1, else with its own spool's angle.
 pub(crate) fn locked_forces(s: &Scenario) -> Vec<LockedForce> {
-    let plain = |p: Phasor| LockedForce {
-        order: p.omega,
+    let locked = s.speeds().locked_ratio;
+    let on = |spool: SpoolRef| match locked {
+        Some(ratio) => [spool.factor(ratio), 0.0],
+        None => spool.orders(1.0),
+    };
+    let plain = |p: Phasor, orders| LockedForce {
+        orders,
         forces: p.forces,
         inertial: false,
     };
     let unbalance = s.unbalance.iter().map(|u| LockedForce {
         inertial: true,
-        ..plain(Phasor::new(
-            u.node,
-            u.speed_factor,
-            u.moment,
-            u.phase,
-            ForceDirection::Forward,
-        ))
+        ..plain(
+            Phasor::new(u.node, 0.0, u.moment, u.phase, ForceDirection::Forward),
+            on(u.spool),
+        )
     });
-    // At unit inner speed a phasor's ω is its order.
-    let tones = (s.tones.iter()).flat_map(|t| t.phasors(1.0, s.ratio).into_iter().map(plain));
+    let tones = (s.tones.iter()).flat_map(|t| {
+        // At unit inner speed a phasor's ω is its order on θ1.
+        let orders: Vec<[f64; 2]> = match locked {
+            Some(ratio) => (t.phasors(1.0, ratio).iter())
+                .map(|p| [p.omega, 0.0])
+                .collect(),
+            None => t.spool_orders(),
+        };
+        (t.phasors(1.0, s.ratio).into_iter())
+            .zip(orders)
+            .map(|(p, n)| plain(p, n))
+    });
     let preloads = (s.loose_mounts.iter())
         .filter(|m| m.preload != [0.0; 2])
         .map(|m| LockedForce {
             forces: (0..2)
                 .map(|d| (DOF_PER_NODE * m.node + d, C::new(m.preload[d], 0.0)))
                 .collect(),
-            order: 0.0,
+            orders: [0.0; 2],
             inertial: false,
         });
-    let bows = (s.bows.iter()).map(|b| plain(b.phasor(&s.model, 1.0)));
+    let bows = (s.bows.iter()).map(|b| plain(b.phasor(&s.model, 0.0), on(b.spool)));
     unbalance.chain(tones).chain(preloads).chain(bows).collect()
 }
 
@@ -208,13 +268,13 @@ impl Stage {
         forces: &[(Vec<f64>, Vec<f64>)],
         locked: &[LockedForce],
         outputs: &[Output],
-        speed: f64,
+        speeds: [f64; 2],
         h: f64,
     ) -> Stage {
         let lambda = modes.eigenvalues().to_vec();
         let kernels: Vec<Kernel> = (forces.iter().zip(locked))
             .map(|((re, im), l)| {
-                let nu = l.order * speed;
+                let nu = l.frequency(speeds);
                 let participation = modes.participation_of_phasor(re, im);
                 let (mut first, mut second) = (Vec::new(), Vec::new());
                 for (l, b) in lambda.iter().zip(participation) {
@@ -309,14 +369,14 @@ impl Stage {
     }
 }
 
-/// The linear response of `s` at `outputs` on `grid`, under the inner
-/// speed profile `s.profile`, in `segments`: one series per output (its
+/// The linear response of `s` at `outputs` on `grid`, under the spools'
+/// speed profiles (`Scenario::speeds`), in `segments`: one series per output (its
 /// samples `from..len`), in SI units; a non-finite sample is a blow-up
 /// (nothing is written). Speed-locked forces are propagated; the engine
 /// background (a stationary force whatever the speed) and the transient
 /// forces (their timing and rotation from the speed profile) are added as
-/// their periodic response with the modes frozen at the run's mean speed
-/// ([`background_speed`]).
+/// their periodic response with the modes frozen at the run's mean speeds
+/// ([`background_speed`] of each spool).
 pub(crate) fn response(
     s: &Scenario,
     reduced: &ReducedSystem,
@@ -326,8 +386,13 @@ pub(crate) fn response(
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let knot_steps = ((KNOT_SPACING_S / grid.dt).floor() as usize).max(1);
     let mut series = locked_response(s, reduced, grid, outputs, segments, knot_steps)?;
-    let spin = background_speed(&s.speeds().inner, grid);
-    super::linear::add_spectral_response(s, reduced, grid, outputs, spin, &mut series)?;
+    let speeds = s.speeds();
+    let spin = background_speed(&speeds.inner, grid);
+    let ratio = match speeds.locked_ratio {
+        Some(ratio) => ratio,
+        None => background_speed(&speeds.outer, grid) / spin,
+    };
+    super::linear::add_spectral_response(s, reduced, grid, outputs, (spin, ratio), &mut series)?;
     Ok(series)
 }
 
@@ -349,7 +414,10 @@ fn locked_response(
     knot_steps: usize,
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let speeds = s.speeds();
-    let profile = &speeds.inner;
+    let spools: &[&SpeedProfile] = match speeds.locked_ratio {
+        Some(_) => &[&speeds.inner],
+        None => &[&speeds.inner, &speeds.outer],
+    };
     let h = grid.dt;
     let locked = locked_forces(s);
     let phi = reduced.basis();
@@ -377,9 +445,22 @@ fn locked_response(
                 .collect()
         })
         .collect();
-    let amplitudes_of =
-        |state: (f64, f64, f64)| -> Vec<C> { locked.iter().map(|l| l.amplitude(state)).collect() };
-    let amplitudes = |t: f64| amplitudes_of(profile.state(t));
+    // Each spool's (θ, Ω, Ω̇) at t, the acceleration just before t when
+    // `before` (at a kink); a locked outer spool's are not used (0).
+    let states = |t: f64, before: bool| -> [(f64, f64, f64); 2] {
+        let mut out = [(0.0, 0.0, 0.0); 2];
+        for (state, p) in out.iter_mut().zip(spools) {
+            *state = p.state(t);
+            if before {
+                state.2 = p.acceleration_before(t);
+            }
+        }
+        out
+    };
+    let amplitudes_of = |states: [(f64, f64, f64); 2]| -> Vec<C> {
+        locked.iter().map(|l| l.amplitude(&states)).collect()
+    };
+    let amplitudes = |t: f64| amplitudes_of(states(t, false));
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
@@ -387,41 +468,44 @@ fn locked_response(
     // (`MIXING_LIMIT`), else decomposed anew at the segment's speed.
     let anchor: RefCell<Option<Arc<Anchor>>> = RefCell::new(None);
     let mixing_limit = (s.integration.speed_tolerance() * MIXING_SQUARED_PER_TOLERANCE).sqrt();
-    let modes_at = |speed: f64| -> Result<NearModes, SimError> {
+    // At inner and outer speeds Ω1, Ω2 (rad/s).
+    let modes_at = |at: [f64; 2]| -> Result<NearModes, SimError> {
         let mut current = anchor.borrow_mut();
-        if let Some(near) = (current.as_ref()).and_then(|a| Anchor::near(a, speed, mixing_limit)) {
+        let coordinates = &at[..spools.len()];
+        if let Some(near) =
+            (current.as_ref()).and_then(|a| Anchor::near(a, coordinates, mixing_limit))
+        {
             return Ok(near);
         }
-        let fresh = Arc::new(
-            Anchor::new(reduced, speed, s.ratio)
-                .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?,
-        );
+        let fresh = match speeds.locked_ratio {
+            Some(ratio) => Anchor::new(reduced, at[0], ratio),
+            None => Anchor::free(reduced, at),
+        }
+        .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
+        let fresh = Arc::new(fresh);
         let modes = Anchor::itself(&fresh);
         *current = Some(fresh);
         Ok(modes)
     };
-    let stage_at = |speed| -> Result<Stage, SimError> {
-        Ok(Stage::new(
-            modes_at(speed)?,
-            &forces,
-            &locked,
-            outputs,
-            speed,
-            h,
-        ))
+    let stage_at = |at: [f64; 2]| -> Result<Stage, SimError> {
+        Ok(Stage::new(modes_at(at)?, &forces, &locked, outputs, at, h))
     };
+    let segment_speeds = |sg: &Segment| [sg.speed, sg.outer_speed];
     // Time at the start of step k.
     let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
     let segment_end = |i: usize| segments.get(i + 1).map_or(grid.len, |sg| sg.first_step);
-    let mut stage = stage_at(segments[0].speed)?;
+    let mut stage = stage_at(segment_speeds(&segments[0]))?;
     let start = time(0);
-    // Step-start indices of the profile's kinks: a knot at each (at the
+    // Step-start indices of the profiles' kinks: a knot at each (at the
     // first step start at or after it, a kink within 1e-6 steps of a step
     // start counted on it), so the amplitude S is smooth between knots.
-    let kink_at: Vec<(usize, f64)> = (profile.kinks())
+    let mut kink_times: Vec<f64> = spools.iter().flat_map(|p| p.kinks()).collect();
+    kink_times.sort_by(f64::total_cmp);
+    kink_times.dedup();
+    let kink_at: Vec<(usize, f64)> = (kink_times.into_iter())
         .map(|tk| (((tk - start) / h - 1e-6).ceil().max(0.0) as usize, tk))
         .collect();
-    // Non-decreasing: a table's points are.
+    // Non-decreasing: the times are sorted.
     let kinks: Vec<usize> = kink_at.iter().map(|k| k.0).collect();
     let is_kink = |k: usize| kinks.binary_search(&k).is_ok();
     // The time (s) forces are read at for step start `k`: a kink's own
@@ -443,8 +527,7 @@ fn locked_response(
     let amplitudes_before = |k: usize| -> Vec<C> {
         let t = read_time(k);
         if is_kink(k) {
-            let (angle, speed, _) = profile.state(t);
-            amplitudes_of((angle, speed, profile.acceleration_before(t)))
+            amplitudes_of(states(t, true))
         } else {
             amplitudes(t)
         }
@@ -460,9 +543,9 @@ fn locked_response(
     );
     let eta = match s.integration.initial_state {
         InitialState::Steady => steady_start(
-            (&stage, segments[0].speed),
+            (&stage, segment_speeds(&segments[0])),
             &knots,
-            profile.speed(start),
+            speeds.reference(start),
             &stage_at,
         )?,
         InitialState::Rest => vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()],
@@ -475,7 +558,7 @@ fn locked_response(
         if segment_end(segment) == k {
             let eta = knots.total(&stage, &free);
             segment += 1;
-            let next = stage_at(segments[segment].speed)?;
+            let next = stage_at(segment_speeds(&segments[segment]))?;
             let eta = stage.carry(&next, &eta);
             stage = next;
             knot_end = next_knot(k, segment);
@@ -528,17 +611,17 @@ fn locked_response(
 }
 
 /// The modal state, in the first segment's modes (`stage` at `speed`,
-/// rad/s; its knots `knots`), of the steady orbit at the run's start speed
-/// `spin` (rad/s): the particular response of the start's forces and slopes
+/// Ω1 and Ω2 in rad/s; its knots `knots`), of the steady orbit at the
+/// run's start speeds `spin` (rad/s): the particular response of the start's forces and slopes
 /// in the modes at `spin` itself, carried into the segment's. (The
 /// segment's modes sit at its mean speed: a steady state taken in them
 /// started a run-up off its orbit by a transient first order in the speed
 /// tolerance, which a lightly damped mode carries for seconds.)
 fn steady_start(
-    (stage, speed): (&Stage, f64),
+    (stage, speed): (&Stage, [f64; 2]),
     knots: &Knots,
-    spin: f64,
-    stage_at: &impl Fn(f64) -> Result<Stage, SimError>,
+    spin: [f64; 2],
+    stage_at: &impl Fn([f64; 2]) -> Result<Stage, SimError>,
 ) -> Result<Vec<C>, SimError> {
     if spin == speed {
         return Ok(stage.particular(&knots.value, &knots.slope));
@@ -839,7 +922,7 @@ mod tests {
             len: plan.steps,
         };
         let tolerance = s.integration.speed_tolerance() * 300.0;
-        let cut = segments(&s.speeds().inner, grid, tolerance);
+        let cut = segments(&s.speeds(), grid, [tolerance; 2]);
         assert!(cut.len() > 5, "{} segments", cut.len());
         let phi = reduced.basis();
         let outputs: Vec<Output> = (s.outputs.iter())

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::excitation::{
-    Background, BackgroundSpec, Bow, BowSpec, Tone, ToneSpec, check_background, check_bows,
-    check_tones,
+    Background, BackgroundSpec, Bow, BowSpec, SpoolRef, Tone, ToneSpec, check_background,
+    check_bows, check_tones,
 };
 use super::looseness::{LooseMount, LooseMountSpec, check_loose_mounts};
 use super::scheme::SchemeSpec;
@@ -77,11 +77,17 @@ pub struct OperatingSpec {
     /// `table` profile.
     #[serde(default)]
     pub speed_rpm: Option<f64>,
-    /// Speed ratio κ = Ω2/Ω1 (1), constant.
+    /// Speed ratio κ = Ω2/Ω1 (1): the outer spool's speed without an
+    /// `outer_profile`; with one, the set point of its drift (κ ×
+    /// `speed_rpm`) and not used by a ramp or table.
     pub ratio: f64,
     /// Inner-spool speed against time; absent: constant `speed_rpm`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Option<ProfileSpec>,
+    /// Outer-spool speed against time, its own (rpm; a drift around κ ×
+    /// `speed_rpm`); absent: Ω2 = κ Ω1 at every instant.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_profile: Option<ProfileSpec>,
 }
 
 /// An unbalance on a disk: F = m_d e Ω² (cos(Ωt + φ), sin(Ωt + φ)).
@@ -458,8 +464,8 @@ pub struct Unbalance {
     pub node: usize,
     /// m_d e (kg·m).
     pub moment: f64,
-    /// Speed factor: 1 for the inner spool, κ for the outer.
-    pub speed_factor: f64,
+    /// The spool the disk turns with.
+    pub spool: SpoolRef,
     /// Phase (rad).
     pub phase: f64,
 }
@@ -478,6 +484,8 @@ pub struct Scenario {
     pub ratio: f64,
     /// The inner spool's speed against time; `None`: constant `spin`.
     pub profile: Option<SpeedProfile>,
+    /// The outer spool's own speed against time; `None`: κ Ω1.
+    pub outer_profile: Option<SpeedProfile>,
     /// Unbalances.
     pub unbalance: Vec<Unbalance>,
     /// Engine tones.
@@ -521,6 +529,9 @@ impl Scenario {
         let op = file.operating.clone();
         c.positive("operating.ratio", op.ratio, "κ = Ω2/Ω1")?;
         let inner = check_speeds(&c, &op)?;
+        let outer = (op.outer_profile.as_ref())
+            .map(|p| check_outer_speeds(&c, &op, p))
+            .transpose()?;
         let mut unbalance = Vec::new();
         for (i, u) in file.unbalance.iter().enumerate() {
             let at = format!("unbalance[{i}]");
@@ -533,15 +544,12 @@ impl Scenario {
             )?;
             c.non_negative(&format!("{at}.eccentricity"), u.eccentricity, "m")?;
             c.finite(&format!("{at}.phase_deg"), u.phase_deg)?;
-            let speed_factor = match model.component_of(disk.node).spool {
-                Some(crate::model::Spool::Inner) => 1.0,
-                Some(crate::model::Spool::Outer) => op.ratio,
-                None => return Err(c.fail(&format!("{at}.disk"), &u.disk, "a disk on a rotor")),
-            };
+            let spool = SpoolRef::of_node(&model, disk.node)
+                .ok_or_else(|| c.fail(&format!("{at}.disk"), &u.disk, "a disk on a rotor"))?;
             unbalance.push(Unbalance {
                 node: disk.node,
                 moment: disk.mass * u.eccentricity,
-                speed_factor,
+                spool,
                 phase: u.phase_deg.to_radians(),
             });
         }
@@ -578,14 +586,13 @@ impl Scenario {
         }
         let tones = check_tones(&c, &file.tones, &model, op.ratio)?;
         let background = check_background(&c, &file.background, &model, 0.5 * g.output_rate_hz)?;
-        let bows = check_bows(&c, &file.bows, &model, op.ratio)?;
+        let bows = check_bows(&c, &file.bows, &model)?;
         let transients = check_transients(
             &c,
             &file.impacts,
             &file.unbalance_steps,
             &file.bearing_defects,
             &model,
-            op.ratio,
         )?;
         let outputs = if file.outputs.is_empty() {
             default_probes(rub.as_ref())
@@ -600,6 +607,7 @@ impl Scenario {
             spin: inner.speed(0.0),
             ratio: op.ratio,
             profile: (!inner.is_constant()).then_some(inner),
+            outer_profile: outer,
             unbalance,
             tones,
             background,
@@ -613,7 +621,7 @@ impl Scenario {
             file,
         };
         check_work(&c, &scenario)?;
-        if scenario.profile.is_some() {
+        if !scenario.speeds().is_constant() {
             check_profile_run(&c, &scenario)?;
         }
         Ok(scenario)
@@ -649,15 +657,30 @@ fn check_speeds(c: &Checker, op: &OperatingSpec) -> Result<SpeedProfile, InputEr
     }
 }
 
+/// The outer spool's own profile (`operating.outer_profile`): a drift
+/// varies around κ × `speed_rpm`.
+fn check_outer_speeds(
+    c: &Checker,
+    op: &OperatingSpec,
+    spec: &ProfileSpec,
+) -> Result<SpeedProfile, InputError> {
+    let set_rpm = match (spec, op.speed_rpm) {
+        (ProfileSpec::Drift { .. }, None) => {
+            return Err(c.fail(
+                "operating.speed_rpm",
+                "(missing)",
+                "a speed > 0 (rpm): an outer_profile drift varies around ratio × speed_rpm",
+            ));
+        }
+        (_, rpm) => op.ratio * rpm.unwrap_or(0.0),
+    };
+    check_profile(c, "operating.outer_profile", spec, set_rpm)
+}
+
 /// What a run under a changing speed needs beyond a constant one: a step
-/// that resolves the acceleration (the speed may change by at most the
-/// mode tolerance per step).
+/// that resolves the acceleration of each spool (its speed may change by
+/// at most the mode tolerance of its top speed per step).
 fn check_profile_run(c: &Checker, s: &Scenario) -> Result<(), InputError> {
-    let plan = super::StepPlan::for_scenario(s, 0.0);
-    let end = plan.start + plan.steps as f64 * plan.time_step;
-    let speeds = s.speeds();
-    let profile = &speeds.inner;
-    let (_, top) = profile.range(plan.start, end);
     let tolerance = s.integration.speed_tolerance();
     c.within(
         "integration.speed_tolerance",
@@ -666,11 +689,30 @@ fn check_profile_run(c: &Checker, s: &Scenario) -> Result<(), InputError> {
         0.1,
         "1e-6 to 0.1 (fraction of the top speed)",
     )?;
+    let speeds = s.speeds();
+    check_acceleration(c, s, &speeds.inner, "operating.profile")?;
+    if speeds.locked_ratio.is_none() {
+        check_acceleration(c, s, &speeds.outer, "operating.outer_profile")?;
+    }
+    Ok(())
+}
+
+/// One spool's `profile` (the file's `field`) against the step.
+fn check_acceleration(
+    c: &Checker,
+    s: &Scenario,
+    profile: &SpeedProfile,
+    field: &str,
+) -> Result<(), InputError> {
+    let plan = super::StepPlan::for_scenario(s, 0.0);
+    let end = plan.start + plan.steps as f64 * plan.time_step;
+    let (_, top) = profile.range(plan.start, end);
+    let tolerance = s.integration.speed_tolerance();
     let change = profile.max_acceleration() * plan.time_step;
     let limit = tolerance * top;
     if change > limit {
         return Err(c.fail(
-            "operating.profile",
+            field,
             &format!(
                 "a speed change of {change:.3e} rad/s in one {:.3e} s step",
                 plan.time_step
@@ -709,10 +751,14 @@ fn check_work(c: &Checker, s: &Scenario) -> Result<(), InputError> {
 
 impl Scenario {
     /// Both spools' speeds against time: the `profile` (or the constant
-    /// `spin`), the outer spool at κ = `ratio` times it.
+    /// `spin`), the outer spool on its `outer_profile` or at κ = `ratio`
+    /// times the inner.
     pub fn speeds(&self) -> SpoolSpeeds {
         let inner = (self.profile.clone()).unwrap_or(SpeedProfile::Constant(self.spin));
-        SpoolSpeeds::at_ratio(inner, self.ratio)
+        match &self.outer_profile {
+            Some(outer) => SpoolSpeeds::free(inner, outer.clone()),
+            None => SpoolSpeeds::at_ratio(inner, self.ratio),
+        }
     }
 
     /// Checks that the output resampling filter can be designed for the

@@ -369,13 +369,19 @@ impl SpeedProfile {
     }
 }
 
-/// The speeds of both spools.
+/// The speeds of both spools: the outer locked to the inner at a
+/// constant ratio κ (the paper's Ω2 = κ Ω1), or on a profile of its own.
 ///
 /// ```
 /// use rubsim::sim::speed::{SpeedProfile, SpoolSpeeds};
 /// use rubsim::sim::excitation::SpoolRef;
 /// let s = SpoolSpeeds::at_ratio(SpeedProfile::Constant(100.0), 1.5);
 /// assert_eq!(s.speed(SpoolRef::Outer, 3.0), 150.0);
+/// // The outer spool held at 150 rad/s while the inner runs up: κ falls.
+/// let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
+/// let s = SpoolSpeeds::free(ramp, SpeedProfile::Constant(150.0));
+/// assert_eq!(s.locked_ratio, None);
+/// assert_eq!(s.speed(SpoolRef::Outer, 1.0) / s.speed(SpoolRef::Inner, 1.0), 0.75);
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpoolSpeeds {
@@ -383,6 +389,10 @@ pub struct SpoolSpeeds {
     pub inner: SpeedProfile,
     /// Outer spool Ω2(t).
     pub outer: SpeedProfile,
+    /// κ (1) when the outer spool is locked to the inner (Ω2 = κ Ω1 at
+    /// every t): then the modes depend on Ω1 alone and an outer-spool
+    /// force is a multiple κ of the inner angle. `None`: its own profile.
+    pub locked_ratio: Option<f64>,
 }
 
 impl SpoolSpeeds {
@@ -391,6 +401,27 @@ impl SpoolSpeeds {
         SpoolSpeeds {
             outer: inner.scaled(ratio),
             inner,
+            locked_ratio: Some(ratio),
+        }
+    }
+
+    /// Each spool on its own profile.
+    pub fn free(inner: SpeedProfile, outer: SpeedProfile) -> SpoolSpeeds {
+        SpoolSpeeds {
+            inner,
+            outer,
+            locked_ratio: None,
+        }
+    }
+
+    /// Both speeds (Ω1, Ω2) at t (s) (rad/s), a locked outer spool's as κ
+    /// Ω1 (the product the modes at Ω1 and κ take, not its own profile's
+    /// rounding).
+    pub fn reference(&self, t: f64) -> [f64; 2] {
+        let inner = self.inner.speed(t);
+        match self.locked_ratio {
+            Some(ratio) => [inner, ratio * inner],
+            None => [inner, self.outer.speed(t)],
         }
     }
 
@@ -483,7 +514,7 @@ pub(crate) fn check_profile(
                 *percent,
                 f64::MIN_POSITIVE,
                 MAX_DRIFT_PERCENT,
-                "0 < percent ≤ 10 (RMS, % of operating.speed_rpm)",
+                "0 < percent ≤ 10 (RMS, % of the set point)",
             )?;
             c.positive(&format!("{field}.bandwidth_hz"), *bandwidth_hz, "Hz")?;
             Ok(SpeedProfile::drift(

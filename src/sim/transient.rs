@@ -13,9 +13,10 @@ use rand::rngs::StdRng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use super::speed::SpeedProfile;
+use super::excitation::SpoolRef;
+use super::speed::{SpeedProfile, SpoolSpeeds};
 use crate::input::{Checker, InputError};
-use crate::model::{DOF_PER_NODE, Model, Spool};
+use crate::model::{DOF_PER_NODE, Model};
 
 /// A single impact on a node: a half-sine force pulse.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -142,8 +143,8 @@ pub enum Transient {
         node: usize,
         /// m_d Δe (kg·m).
         moment: f64,
-        /// Ω_disk / Ω1.
-        speed_factor: f64,
+        /// The disk's spool.
+        spool: SpoolRef,
         /// Phase (rad).
         phase: f64,
         /// Start (s).
@@ -157,8 +158,8 @@ pub enum Transient {
         rotor_node: usize,
         /// Casing node (0-based).
         casing_node: usize,
-        /// Shaft speed / Ω1.
-        speed_factor: f64,
+        /// The shaft's spool.
+        spool: SpoolRef,
         /// Race.
         race: Race,
         /// Defect frequency / shaft frequency (BPFO or BPFI order).
@@ -210,12 +211,12 @@ fn half_sine(tau: f64, duration: f64) -> f64 {
 
 impl Transient {
     /// The force history on each DOF it loads: (global DOF, samples at
-    /// `first_time + k dt`, k < `len`) (N), under the inner speed Ω1(t)
-    /// of `inner` (rad/s): a rotating force turns with its spool's angle,
-    /// a bearing defect's impulses come at equal steps of its shaft angle.
+    /// `first_time + k dt`, k < `len`) (N), under the spools' speeds
+    /// `speeds`: a rotating force turns with its spool's angle, a bearing
+    /// defect's impulses come at equal steps of its shaft angle.
     pub fn forces(
         &self,
-        inner: &SpeedProfile,
+        speeds: &SpoolSpeeds,
         first_time: f64,
         dt: f64,
         len: usize,
@@ -246,12 +247,12 @@ impl Transient {
             Transient::UnbalanceStep {
                 node,
                 moment,
-                speed_factor,
+                spool,
                 phase,
                 start,
                 rise,
             } => {
-                let spool = inner.scaled(speed_factor);
+                let spool = speeds.of(spool);
                 pair(node, &|t| {
                     let on = ((t - start) / rise).clamp(0.0, 1.0);
                     let (turned, w, a) = spool.state(t);
@@ -272,7 +273,7 @@ impl Transient {
             Transient::BearingDefect {
                 rotor_node,
                 casing_node,
-                speed_factor,
+                spool,
                 race,
                 order,
                 peak,
@@ -283,7 +284,7 @@ impl Transient {
                 slip,
                 seed,
             } => {
-                let shaft = inner.scaled(speed_factor);
+                let shaft = speeds.of(spool);
                 // Shaft angle between impulses (rad): one defect period.
                 let spacing = TAU / order;
                 let mut rng = StdRng::seed_from_u64(seed);
@@ -345,24 +346,14 @@ impl Transient {
     }
 }
 
-/// The spool factor of a rotor node: 1 (inner), κ (outer), None (static).
-fn speed_factor(model: &Model, node: usize, ratio: f64) -> Option<f64> {
-    match model.component_of(node).spool {
-        Some(Spool::Inner) => Some(1.0),
-        Some(Spool::Outer) => Some(ratio),
-        None => None,
-    }
-}
-
 /// Checks the `[[impacts]]`, `[[unbalance_steps]]` and `[[bearing_defects]]`
-/// of a scenario at ratio κ.
+/// of a scenario.
 pub(crate) fn check_transients(
     c: &Checker,
     impacts: &[ImpactSpec],
     unbalance_steps: &[UnbalanceStepSpec],
     bearing_defects: &[BearingDefectSpec],
     model: &Model,
-    ratio: f64,
 ) -> Result<Vec<Transient>, InputError> {
     let mut out = Vec::new();
     for (i, p) in impacts.iter().enumerate() {
@@ -388,7 +379,7 @@ pub(crate) fn check_transients(
             node: disk.node,
             moment: disk.mass
                 * non_negative(c, &format!("{at}.eccentricity"), p.eccentricity, "m")?,
-            speed_factor: speed_factor(model, disk.node, ratio)
+            spool: SpoolRef::of_node(model, disk.node)
                 .ok_or_else(|| c.fail(&format!("{at}.disk"), &p.disk, "a disk on a rotor"))?,
             phase: finite(c, &format!("{at}.phase_deg"), p.phase_deg)?.to_radians(),
             start: finite(c, &format!("{at}.time_s"), p.time_s)?,
@@ -401,7 +392,6 @@ pub(crate) fn check_transients(
             &format!("bearing_defects[{i}]"),
             p,
             model,
-            ratio,
         )?);
     }
     Ok(out)
@@ -412,7 +402,6 @@ fn check_bearing_defect(
     at: &str,
     p: &BearingDefectSpec,
     model: &Model,
-    ratio: f64,
 ) -> Result<Transient, InputError> {
     let bearing = |why: &str| c.fail(&format!("{at}.bearing"), &format!("\"{}\"", p.bearing), why);
     let support = (model.supports.iter())
@@ -421,9 +410,9 @@ fn check_bearing_defect(
     let to = support
         .to
         .ok_or_else(|| bearing("a bearing between two nodes, not a support to ground"))?;
-    let (rotor_node, casing_node, factor) = match (
-        speed_factor(model, support.node, ratio),
-        speed_factor(model, to, ratio),
+    let (rotor_node, casing_node, spool) = match (
+        SpoolRef::of_node(model, support.node),
+        SpoolRef::of_node(model, to),
     ) {
         (Some(f), None) => (support.node, to, f),
         (None, Some(f)) => (to, support.node, f),
@@ -476,7 +465,7 @@ fn check_bearing_defect(
     Ok(Transient::BearingDefect {
         rotor_node,
         casing_node,
-        speed_factor: factor,
+        spool,
         race: p.race,
         order: defect_order(
             p.race,
@@ -534,18 +523,19 @@ mod tests {
     #[test]
     fn an_unbalance_step_under_a_ramp_has_its_angular_acceleration_term() {
         let ramp = SpeedProfile::table(vec![(0.0, 100.0), (1.0, 200.0)]);
-        let (moment, factor, phase) = (2e-3, 1.5, 0.4);
+        let (moment, phase) = (2e-3, 0.4);
+        let speeds = SpoolSpeeds::at_ratio(ramp, 1.5);
         let step = Transient::UnbalanceStep {
             node: 0,
             moment,
-            speed_factor: factor,
+            spool: SpoolRef::Outer,
             phase,
             start: 0.0,
             rise: 1e-3,
         };
         let dt = 1e-3;
-        let forces = step.forces(&ramp, 0.0, dt, 1000);
-        let spool = ramp.scaled(factor);
+        let forces = step.forces(&speeds, 0.0, dt, 1000);
+        let spool = &speeds.outer;
         for k in [10, 400, 900] {
             let t = k as f64 * dt;
             let angle = spool.angle(t) + phase;
@@ -569,7 +559,7 @@ mod tests {
         let defect = Transient::BearingDefect {
             rotor_node: 0,
             casing_node: 1,
-            speed_factor: 1.0,
+            spool: SpoolRef::Inner,
             race: Race::Outer,
             order,
             peak: 1.0,
@@ -581,7 +571,7 @@ mod tests {
             seed: 1,
         };
         let dt = 1e-5;
-        let forces = defect.forces(&ramp, 0.0, dt, 100_000);
+        let forces = defect.forces(&SpoolSpeeds::at_ratio(ramp.clone(), 1.6), 0.0, dt, 100_000);
         let x = &forces[0].1;
         let starts: Vec<f64> = (0..x.len())
             .filter(|&k| x[k] > 0.0 && (k == 0 || x[k - 1] == 0.0))
