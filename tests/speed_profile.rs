@@ -223,17 +223,15 @@ fn series_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-#[test]
-fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
-    // 1200 → 4800 rpm in 0.5 s through the first inner forward critical
-    // (~3150 rpm): Ω̇ = 754 rad/s², up to 7 % of ω² at 1× — enough that a
-    // wrong sign of the angular-acceleration force shows.
-    let ramp = "kind = \"ramp\"\nfrom_rpm = 1200.0\nto_rpm = 4800.0\nstart_s = 0.0\nend_s = 0.5";
-    let mut s = scenario("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, ramp);
+/// The propagator's largest difference to [`reference_newmark`] on `s`
+/// (scenario `what`) at the default speed tolerance and at a quarter of it,
+/// and the reference's own move when the Ω̇ force is reversed, all over the
+/// peak; printed and returned.
+fn against_newmark(mut s: Scenario, what: &str) -> (f64, f64, f64) {
     s.integration.basis_cutoff_hz = Some(250.0);
     let reduced = rubsim::sim::default_basis(&s).unwrap();
-    // Sub-steps 8 vs 4 differ by 4.5e-5 of the peak: the reference is
-    // within ~1.5e-5 (second order).
+    // Sub-steps 8 vs 4 differ by 4.5e-5 of the peak on the inner ramp: the
+    // reference is within ~1.5e-5 (second order).
     let reference = reference_newmark(&s, &reduced, 8, 1.0);
     let wrong_sign = reference_newmark(&s, &reduced, 8, -1.0);
     let error = |tolerance: f64| {
@@ -246,10 +244,21 @@ fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
     let (diff, finer) = (error(default), error(default / 4.0));
     let sign = series_difference(&wrong_sign, &reference);
     println!(
-        "{} modes: propagator vs Newmark {diff:.3e} of the peak ({finer:.3e} at a quarter of the \
-         tolerance); the Ω̇ force reversed moves the reference by {sign:.3e}",
+        "{what}, {} modes: propagator vs Newmark {diff:.3e} of the peak ({finer:.3e} at a \
+         quarter of the tolerance); the Ω̇ force reversed moves the reference by {sign:.3e}",
         reduced.size(),
     );
+    (diff, finer, sign)
+}
+
+#[test]
+fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
+    // 1200 → 4800 rpm in 0.5 s through the first inner forward critical
+    // (~3150 rpm): Ω̇ = 754 rad/s², up to 7 % of ω² at 1× — enough that a
+    // wrong sign of the angular-acceleration force shows.
+    let ramp = "kind = \"ramp\"\nfrom_rpm = 1200.0\nto_rpm = 4800.0\nstart_s = 0.0\nend_s = 0.5";
+    let s = scenario("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, ramp);
+    let (diff, finer, sign) = against_newmark(s, "inner ramp");
     // Measured 1.16e-4 at the default tolerance, 2.4e-5 at a quarter (9.6e-5
     // and 2.3e-5 with every segment's modes decomposed, none continued).
     assert!(diff < 2e-4, "{diff:.3e}");
@@ -266,28 +275,11 @@ fn an_outer_spool_on_its_own_ramp_equals_a_newmark_integration() {
     let outer = "kind = \"ramp\"\nfrom_rpm = 1920.0\nto_rpm = 7680.0\nstart_s = 0.0\nend_s = 0.5";
     let text = scenario_text("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, "")
         .replace("speed_rpm = 2400.0", "speed_rpm = 1200.0");
-    let mut s = checked(&with_outer(&text, outer));
+    let s = checked(&with_outer(&text, outer));
     assert_eq!(s.speeds().locked_ratio, None);
-    s.integration.basis_cutoff_hz = Some(250.0);
-    let reduced = rubsim::sim::default_basis(&s).unwrap();
-    let reference = reference_newmark(&s, &reduced, 8, 1.0);
-    let wrong_sign = reference_newmark(&s, &reduced, 8, -1.0);
-    let error = |tolerance: f64| {
-        let mut s = s.clone();
-        s.integration.speed_tolerance = Some(tolerance);
-        let raw = rubsim::sim::run_reduced(&s, &reduced, 0.0, false).unwrap();
-        series_difference(&raw.probes, &reference)
-    };
-    let default = rubsim::sim::scenario::DEFAULT_SPEED_TOLERANCE;
-    let (diff, finer) = (error(default), error(default / 4.0));
-    let sign = series_difference(&wrong_sign, &reference);
-    println!(
-        "outer ramp, {} modes: propagator vs Newmark {diff:.3e} of the peak ({finer:.3e} at a \
-         quarter of the tolerance); the Ω̇2 force reversed moves the reference by {sign:.3e}",
-        reduced.size(),
-    );
-    // The same bound as the inner ramp's (measured there 1.16e-4): the
-    // error is the speed tolerance's, first order in it.
+    let (diff, finer, sign) = against_newmark(s, "outer ramp");
+    // Measured 9.1e-5, 2.0e-5 at a quarter, 4.7e-3 reversed: the same
+    // bounds as the inner ramp's, the error the speed tolerance's.
     assert!(diff < 2e-4, "{diff:.3e}");
     assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
     assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
