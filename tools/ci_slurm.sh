@@ -174,6 +174,11 @@ echo "ci_slurm: cancelled shard 1 with $(files data-shards/shard-1) of $((count 
 wait_until "shard 0 began its first attempt" attempt_logged 0
 scontrol requeue "${array}_0"
 wait_until "shard 0 requeued" pending "${array}_0"
+# slurmd refuses to launch a job whose credential is from the same second
+# as the requeue's revocation of the old one ("Job credential revoked":
+# whole-second times), which is why Slurm itself delays a requeued job;
+# start it now only once that second has passed.
+sleep 2
 scontrol update jobid="${array}_0" StartTime=now
 resubmit=$(sed -n 's/^resubmit: //p' <<<"$submitted")
 resubmitted=$(eval "${resubmit/<k>/1}")
