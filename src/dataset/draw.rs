@@ -9,7 +9,6 @@
 //! realisation), its class and fault, and its sensor noise, so no two
 //! recordings share their clean signals.
 
-use crate::dataset::param::Param;
 use std::collections::BTreeMap;
 
 use rand::RngExt;
@@ -17,6 +16,7 @@ use rand::rngs::StdRng;
 
 use super::confusers::Confuser;
 use super::engine;
+use super::param::Param;
 use super::scenario::{CHAIN_RATE_FACTOR, DatasetScenario, Orientation, RubDraw, SensorPlacement};
 use super::seeds::{Stream, rng, seed};
 use crate::input::InputError;
@@ -96,7 +96,7 @@ pub const NOT_APPLICABLE: &str = "none";
 /// speed constant (a fixed 0 %), `None` for a drawn 0 %, else a drift
 /// profile with its own seed.
 fn drift(
-    (percent, bandwidth, prefix): (&Param, &Param, &str),
+    (prefix, percent, bandwidth): (&str, &Param, &Param),
     op: &mut StdRng,
     put: &mut impl FnMut(&str, f64) -> f64,
 ) -> Option<ProfileSpec> {
@@ -165,21 +165,8 @@ pub fn draw_attempt(d: &DatasetScenario, index: u64, fault_draw: u64) -> Result<
         "operating.ratio",
         build_ratio * (1.0 + f.operating.ratio_variation.draw(&mut op)),
     );
-    let o = &f.operating;
-    let profile = drift(
-        (&o.drift_percent, &o.drift_bandwidth_hz, ""),
-        &mut op,
-        &mut put,
-    );
-    let outer_profile = drift(
-        (
-            &o.outer_drift_percent,
-            &o.outer_drift_bandwidth_hz,
-            "outer_",
-        ),
-        &mut op,
-        &mut put,
-    );
+    // The inner spool's drift, then the outer's own, in this order.
+    let [profile, outer_profile] = (f.operating.drifts()).map(|d| drift(d, &mut op, &mut put));
     let chains = (f.sensors.iter().enumerate())
         .map(|(k, s)| sensor_chain(f.seed, build, k as u64, s, &mut params))
         .collect();

@@ -182,6 +182,21 @@ pub struct OperatingDraw {
     pub outer_drift_bandwidth_hz: Param,
 }
 
+impl OperatingDraw {
+    /// Each spool's drift as (field prefix, RMS percent, bandwidth): the
+    /// inner's (`drift_*`), then the outer's own (`outer_drift_*`).
+    pub fn drifts(&self) -> [(&'static str, &Param, &Param); 2] {
+        [
+            ("", &self.drift_percent, &self.drift_bandwidth_hz),
+            (
+                "outer_",
+                &self.outer_drift_percent,
+                &self.outer_drift_bandwidth_hz,
+            ),
+        ]
+    }
+}
+
 fn zero() -> Param {
     Param::Fixed(0.0)
 }
@@ -432,14 +447,7 @@ fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), InputError> 
     ] {
         p.check(&c, name, -0.5, 0.5, "a relative offset from -0.5 to 0.5")?;
     }
-    for prefix in ["", "outer_"] {
-        let (percent, bandwidth) = match prefix {
-            "" => (&f.operating.drift_percent, &f.operating.drift_bandwidth_hz),
-            _ => (
-                &f.operating.outer_drift_percent,
-                &f.operating.outer_drift_bandwidth_hz,
-            ),
-        };
+    for (prefix, percent, bandwidth) in f.operating.drifts() {
         percent.check(
             &c,
             &format!("operating.{prefix}drift_percent"),

@@ -350,7 +350,7 @@ impl<'a> Integrator<'a> {
             self.reduced,
             self.scheme,
             &self.elements,
-            [self.segments[k].speed, self.segments[k].outer_speed],
+            self.segments[k].speeds(),
         )
     }
 

@@ -52,13 +52,9 @@ pub struct Segment {
 }
 
 impl Segment {
-    /// The speeds the modes move with (rad/s): Ω1 with the outer spool
-    /// locked to it, else (Ω1, Ω2) (`Anchor::near`).
-    pub fn coordinates(&self, speeds: &SpoolSpeeds) -> Vec<f64> {
-        match speeds.locked_ratio {
-            Some(_) => vec![self.speed],
-            None => vec![self.speed, self.outer_speed],
-        }
+    /// The reference speeds (Ω1, Ω2) (rad/s).
+    pub fn speeds(&self) -> [f64; 2] {
+        [self.speed, self.outer_speed]
     }
 }
 
@@ -85,10 +81,7 @@ impl Segment {
 /// assert_eq!(segments(&held, grid, [0.5, 0.75]).len(), 100);
 /// ```
 pub fn segments(speeds: &SpoolSpeeds, grid: Grid, tolerance: [f64; 2]) -> Vec<Segment> {
-    let spools: &[&SpeedProfile] = match speeds.locked_ratio {
-        Some(_) => &[&speeds.inner],
-        None => &[&speeds.inner, &speeds.outer],
-    };
+    let spools = speeds.independent();
     let at = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 1.0) * grid.dt);
     let mid = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 0.5) * grid.dt);
     // Per spool: the lowest and highest speed so far and the sum of the
@@ -118,7 +111,7 @@ pub fn segments(speeds: &SpoolSpeeds, grid: Grid, tolerance: [f64; 2]) -> Vec<Se
             out.push(segment(first, k, &spans));
             (first, spans) = (k, open(k));
         }
-        for ((span, w), p) in spans.iter_mut().zip(w).zip(spools) {
+        for ((span, w), p) in spans.iter_mut().zip(w).zip(&spools) {
             *span = (span.0.min(w), span.1.max(w), span.2 + mid(p, k));
         }
     }
@@ -186,16 +179,13 @@ pub(crate) fn locked_forces(s: &Scenario) -> Vec<LockedForce> {
         )
     });
     let tones = (s.tones.iter()).flat_map(|t| {
+        let phasors = t.phasors(1.0, s.ratio);
         // At unit inner speed a phasor's ω is its order on θ1.
         let orders: Vec<[f64; 2]> = match locked {
-            Some(ratio) => (t.phasors(1.0, ratio).iter())
-                .map(|p| [p.omega, 0.0])
-                .collect(),
+            Some(_) => phasors.iter().map(|p| [p.omega, 0.0]).collect(),
             None => t.spool_orders(),
         };
-        (t.phasors(1.0, s.ratio).into_iter())
-            .zip(orders)
-            .map(|(p, n)| plain(p, n))
+        phasors.into_iter().zip(orders).map(|(p, n)| plain(p, n))
     });
     let preloads = (s.loose_mounts.iter())
         .filter(|m| m.preload != [0.0; 2])
@@ -414,10 +404,7 @@ fn locked_response(
     knot_steps: usize,
 ) -> Result<Vec<Vec<f64>>, SimError> {
     let speeds = s.speeds();
-    let spools: &[&SpeedProfile] = match speeds.locked_ratio {
-        Some(_) => &[&speeds.inner],
-        None => &[&speeds.inner, &speeds.outer],
-    };
+    let spools = speeds.independent();
     let h = grid.dt;
     let locked = locked_forces(s);
     let phi = reduced.basis();
@@ -449,7 +436,7 @@ fn locked_response(
     // `before` (at a kink); a locked outer spool's are not used (0).
     let states = |t: f64, before: bool| -> [(f64, f64, f64); 2] {
         let mut out = [(0.0, 0.0, 0.0); 2];
-        for (state, p) in out.iter_mut().zip(spools) {
+        for (state, p) in out.iter_mut().zip(&spools) {
             *state = p.state(t);
             if before {
                 state.2 = p.acceleration_before(t);
@@ -490,11 +477,10 @@ fn locked_response(
     let stage_at = |at: [f64; 2]| -> Result<Stage, SimError> {
         Ok(Stage::new(modes_at(at)?, &forces, &locked, outputs, at, h))
     };
-    let segment_speeds = |sg: &Segment| [sg.speed, sg.outer_speed];
     // Time at the start of step k.
     let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
     let segment_end = |i: usize| segments.get(i + 1).map_or(grid.len, |sg| sg.first_step);
-    let mut stage = stage_at(segment_speeds(&segments[0]))?;
+    let mut stage = stage_at(segments[0].speeds())?;
     let start = time(0);
     // Step-start indices of the profiles' kinks: a knot at each (at the
     // first step start at or after it, a kink within 1e-6 steps of a step
@@ -543,7 +529,7 @@ fn locked_response(
     );
     let eta = match s.integration.initial_state {
         InitialState::Steady => steady_start(
-            (&stage, segment_speeds(&segments[0])),
+            (&stage, segments[0].speeds()),
             &knots,
             speeds.reference(start),
             &stage_at,
@@ -558,7 +544,7 @@ fn locked_response(
         if segment_end(segment) == k {
             let eta = knots.total(&stage, &free);
             segment += 1;
-            let next = stage_at(segment_speeds(&segments[segment]))?;
+            let next = stage_at(segments[segment].speeds())?;
             let eta = stage.carry(&next, &eta);
             stage = next;
             knot_end = next_knot(k, segment);

@@ -689,25 +689,27 @@ fn check_profile_run(c: &Checker, s: &Scenario) -> Result<(), InputError> {
         0.1,
         "1e-6 to 0.1 (fraction of the top speed)",
     )?;
+    let plan = super::StepPlan::for_scenario(s, 0.0);
     let speeds = s.speeds();
-    check_acceleration(c, s, &speeds.inner, "operating.profile")?;
-    if speeds.locked_ratio.is_none() {
-        check_acceleration(c, s, &speeds.outer, "operating.outer_profile")?;
+    for (profile, field) in
+        (speeds.independent().into_iter()).zip(["operating.profile", "operating.outer_profile"])
+    {
+        check_acceleration(c, &plan, tolerance, profile, field)?;
     }
     Ok(())
 }
 
-/// One spool's `profile` (the file's `field`) against the step.
+/// One spool's `profile` (the file's `field`) against the step of `plan`
+/// at speed `tolerance` (fraction of its top speed).
 fn check_acceleration(
     c: &Checker,
-    s: &Scenario,
+    plan: &super::StepPlan,
+    tolerance: f64,
     profile: &SpeedProfile,
     field: &str,
 ) -> Result<(), InputError> {
-    let plan = super::StepPlan::for_scenario(s, 0.0);
     let end = plan.start + plan.steps as f64 * plan.time_step;
     let (_, top) = profile.range(plan.start, end);
-    let tolerance = s.integration.speed_tolerance();
     let change = profile.max_acceleration() * plan.time_step;
     let limit = tolerance * top;
     if change > limit {

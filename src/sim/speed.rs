@@ -414,6 +414,15 @@ impl SpoolSpeeds {
         }
     }
 
+    /// The profiles the modes move with: the inner alone when the outer
+    /// spool is locked to it, else both (inner, outer).
+    pub fn independent(&self) -> Vec<&SpeedProfile> {
+        match self.locked_ratio {
+            Some(_) => vec![&self.inner],
+            None => vec![&self.inner, &self.outer],
+        }
+    }
+
     /// Both speeds (Ω1, Ω2) at t (s) (rad/s), a locked outer spool's as κ
     /// Ω1 (the product the modes at Ω1 and κ take, not its own profile's
     /// rounding).
