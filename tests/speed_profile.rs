@@ -223,11 +223,12 @@ fn series_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The propagator's largest difference to [`reference_newmark`] on `s`
-/// (scenario `what`) at the default speed tolerance and at a quarter of it,
-/// and the reference's own move when the Ω̇ force is reversed, all over the
-/// peak; printed and returned.
-fn against_newmark(mut s: Scenario, what: &str) -> (f64, f64, f64) {
+/// Checks the propagator against [`reference_newmark`] on `s` (scenario
+/// `what`): its largest difference over the peak below 2e-4 at the default
+/// speed tolerance, less than half that at a quarter of the tolerance
+/// (the error is the tolerance's, first order in it), and reversing the
+/// Ω̇ force moving the reference by more than 10 × the difference.
+fn assert_tracks_newmark(mut s: Scenario, what: &str) {
     s.integration.basis_cutoff_hz = Some(250.0);
     let reduced = rubsim::sim::default_basis(&s).unwrap();
     // Sub-steps 8 vs 4 differ by 4.5e-5 of the peak on the inner ramp: the
@@ -248,7 +249,9 @@ fn against_newmark(mut s: Scenario, what: &str) -> (f64, f64, f64) {
          quarter of the tolerance); the Ω̇ force reversed moves the reference by {sign:.3e}",
         reduced.size(),
     );
-    (diff, finer, sign)
+    assert!(diff < 2e-4, "{what}: {diff:.3e}");
+    assert!(finer < 0.5 * diff, "{what}: {finer:.3e} vs {diff:.3e}");
+    assert!(sign > 10.0 * diff, "{what}: {sign:.3e} vs {diff:.3e}");
 }
 
 #[test]
@@ -258,12 +261,10 @@ fn the_propagator_under_a_fast_ramp_equals_a_newmark_integration() {
     // wrong sign of the angular-acceleration force shows.
     let ramp = "kind = \"ramp\"\nfrom_rpm = 1200.0\nto_rpm = 4800.0\nstart_s = 0.0\nend_s = 0.5";
     let s = scenario("paper_fig09_healthy_k1.6.toml", 0.2, 0.6, ramp);
-    let (diff, finer, sign) = against_newmark(s, "inner ramp");
     // Measured 1.16e-4 at the default tolerance, 2.4e-5 at a quarter (9.6e-5
-    // and 2.3e-5 with every segment's modes decomposed, none continued).
-    assert!(diff < 2e-4, "{diff:.3e}");
-    assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
-    assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
+    // and 2.3e-5 with every segment's modes decomposed, none continued),
+    // 5.1e-3 reversed.
+    assert_tracks_newmark(s, "inner ramp");
 }
 
 #[test]
@@ -277,12 +278,8 @@ fn an_outer_spool_on_its_own_ramp_equals_a_newmark_integration() {
         .replace("speed_rpm = 2400.0", "speed_rpm = 1200.0");
     let s = checked(&with_outer(&text, outer));
     assert_eq!(s.speeds().locked_ratio, None);
-    let (diff, finer, sign) = against_newmark(s, "outer ramp");
-    // Measured 9.1e-5, 2.0e-5 at a quarter, 4.7e-3 reversed: the same
-    // bounds as the inner ramp's, the error the speed tolerance's.
-    assert!(diff < 2e-4, "{diff:.3e}");
-    assert!(finer < 0.5 * diff, "{finer:.3e} vs {diff:.3e}");
-    assert!(sign > 10.0 * diff, "{sign:.3e} vs {diff:.3e}");
+    // Measured 9.1e-5, 2.0e-5 at a quarter, 4.7e-3 reversed.
+    assert_tracks_newmark(s, "outer ramp");
 }
 
 #[test]
