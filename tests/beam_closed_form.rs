@@ -3,7 +3,7 @@
 //! A uniform solid steel beam, 40 elements, free–free and pinned–pinned.
 //! Every bending frequency appears twice (x–θb and y–θa planes).
 
-mod common;
+use crate::common;
 
 use common::{E, NU, RHO, euler_bernoulli_beam, hollow_beam, rel, undamped_hz, uniform_beam};
 use rubsim::fe::beam::{BeamEffects, BeamSection};

@@ -1,20 +1,21 @@
 //! The benchmark harness (`benchmarks/harness`, Python package
-//! `rubsim_bench`) end to end on `benchmarks/rubsim-rub-tiny.toml` (40
-//! default-scenario recordings): `rubsim-bench run` builds, fits the
+//! `rubsim_bench`) end to end on `benchmarks/rubsim-rub-tiny.toml`'s rules
+//! and tasks (80 recordings of the default scenario, shortened for time:
+//! [`tiny_suite`]): `rubsim-bench run` builds, fits the
 //! baselines, audits and reports; the impact frequency holds on the
 //! dataset's own rub draws; the harness's Python tests pass on the built
 //! suite; and two builds of a suite give the same hashes. Needs the
 //! environment of `tools/python_env.sh` (fails without it).
 
-mod dataset_support;
-mod python_env;
+use crate::dataset_support;
+use crate::python_env;
 
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use dataset_support::{csv_rows, scratch_dir, short_scenario};
+use dataset_support::{csv_rows, scenario_with, scratch_dir, short_scenario};
 use python_env::python;
 
 fn root() -> &'static Path {
@@ -41,10 +42,31 @@ fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()
 }
 
+/// `benchmarks/rubsim-rub-tiny.toml` on the default scenario with 0.5 s of
+/// settling and 1 s recorded (3 s in the default): half the CPU time. On
+/// these records (2026-12-24) 48 of the rub rows have prominent impact
+/// lines, all 48 within 1 % of N f1 (50 and 49 on full-length records),
+/// and the envelope rule's grade-4 AUC is 1.0 over 4 rubs.
+fn tiny_suite(dir: &Path) -> PathBuf {
+    let scenario = scenario_with(dir, &[("settle", "0.5"), ("duration", "1.0")]);
+    let text = fs::read_to_string(root().join("benchmarks/rubsim-rub-tiny.toml")).unwrap();
+    let line = "scenario = \"../scenarios/default.toml\"";
+    assert!(text.contains(line), "the tiny suite names another scenario");
+    let text = text.replacen(
+        line,
+        &format!("scenario = {:?}", scenario.to_str().unwrap()),
+        1,
+    );
+    let path = dir.join("tiny.toml");
+    fs::write(&path, text).unwrap();
+    path
+}
+
 #[test]
 fn tiny_suite_builds_scores_and_passes_the_harness_tests() {
-    let out = scratch_dir("benchmark_suite").join("tiny");
-    let suite = root().join("benchmarks/rubsim-rub-tiny.toml");
+    let dir = scratch_dir("benchmark_suite");
+    let out = dir.join("tiny");
+    let suite = tiny_suite(&dir);
     let out_s = out.to_str().unwrap();
     let o = harness(
         &[

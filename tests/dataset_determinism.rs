@@ -1,7 +1,7 @@
 //! The same dataset, byte for byte, whatever the thread count and however
 //! the indices are sharded and merged.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use dataset_support::{assert_same_dir, generate, manifest, run, scratch_dir, short_scenario};
 

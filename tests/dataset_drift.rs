@@ -4,7 +4,7 @@
 //! the tach; a scenario without it keeps a constant speed and no drift
 //! parameters.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::f64::consts::TAU;
 use std::fs;

@@ -1,7 +1,7 @@
 //! Bad input to `generate` and `merge`: a clear error naming the value and
 //! what is allowed, a non-zero exit, and nothing already written lost.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::ffi::{OsStr, OsString};
 use std::fs;

@@ -5,7 +5,7 @@
 //! parameter keys and of every channel-metadata value stays ≤ 0.6, and no
 //! two recordings share their clean signals.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! the folder and the holder, and the first run ends exactly as a run
 //! alone would.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::path::Path;
 use std::process::{Output, Stdio};
@@ -11,9 +11,10 @@ use std::time::{Duration, Instant};
 
 use dataset_support::{assert_same_dir, generate, rubsim, run, scratch_dir, short_scenario};
 
-/// 20 recordings of shard 1/2 at one thread: a few seconds, long enough for
-/// the second writer to arrive while the first still runs.
-const COUNT: &str = "40";
+/// 8 recordings of shard 1/2 at one thread: about 10 s, the second writer
+/// and the merge arrive after the first file and are refused within a
+/// second while 7 recordings (≈ 8 s) are still to come.
+const COUNT: &str = "16";
 const SHARD: &str = "1/2";
 
 fn generate_args<'a>(scenario: &'a Path, out: &'a Path) -> Vec<&'a std::ffi::OsStr> {
@@ -55,7 +56,7 @@ fn a_second_writer_is_refused_and_the_first_completes_unharmed() {
     generate(
         &scenario,
         &reference,
-        40,
+        COUNT.parse().unwrap(),
         &["--shard", SHARD, "--jobs", "1"],
     );
     // Two complete shards of a small dataset, to merge into the busy folder.

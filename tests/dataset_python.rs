@@ -4,9 +4,9 @@
 //! environment of `tools/python_env.sh` at `$RUBSIM_PYTHON` or
 //! `.venv/bin/python`; fails without it.
 
-mod dataset_support;
+use crate::dataset_support;
 
-mod python_env;
+use crate::python_env;
 use python_env::python;
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! written: its fault parameters are drawn again (deterministically), and a
 //! dataset that keeps drawing such responses fails naming the recording.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -2,7 +2,7 @@
 //! after `kill -9` (no chance to clean up) and after Ctrl-C (SIGINT: the
 //! file in hand is finished, the exit is non-zero with a resume hint).
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::fs;
 use std::path::Path;

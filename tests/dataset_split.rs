@@ -2,7 +2,7 @@
 //! dataset.json, ratios as configured over many builds (binomial bound),
 //! and the speed rule a clean condition shift.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::collections::{BTreeMap, BTreeSet};
 

@@ -2,7 +2,7 @@
 //! DRBC model against the paper, under mesh refinement, and the reduced
 //! modal solve against the full one and against an independent QZ solve.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -2,7 +2,7 @@
 //! PSD, the structure's response to them equals |H(f)|² S_F(f) from the
 //! full FE matrices, and tones appear where their orders put them.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::path::Path;
 

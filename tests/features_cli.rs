@@ -3,7 +3,7 @@
 //! `.venv/bin/python`; fails without it), and clear errors that leave no
 //! file behind.
 
-mod python_env;
+use crate::python_env;
 use python_env::python;
 use std::fs;
 use std::path::{Path, PathBuf};

@@ -3,7 +3,7 @@
 //! on D = 7.5 mm) simulated healthy and rubbing with the default sensors
 //! and without the engine's tones and background, as in the paper.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::collections::BTreeMap;
 use std::fs;

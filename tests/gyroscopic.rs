@@ -13,7 +13,7 @@
 //! and slender spans (shear softening ~4e-4), so 0.5 % is a tolerance
 //! with margin on both counts.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 

@@ -3,7 +3,7 @@
 //! only for a file labelled as a rub, "no label" without the truth; a
 //! missing file is one error naming it.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::fs;
 use std::path::Path;

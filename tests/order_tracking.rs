@@ -4,7 +4,7 @@
 //! and the feature table's order lines read their truth under ±1.5 % drift
 //! where a reading at order × mean speed does not.
 
-mod common;
+use crate::common;
 
 use rubsim::features::order_tracking::{AngleSignal, ShaftAngle};
 use rubsim::features::spectrum::{FrequencyBand, Spectrum};

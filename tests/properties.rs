@@ -4,10 +4,10 @@
 //! recording is detected.
 //!
 //! Reproducible and bounded: a fixed seed and a fixed number of cases per
-//! property (`cargo test --release --test properties`, about 20 s on one
+//! property (`cargo test --release --test integration properties::`, about 20 s on one
 //! core); a failure prints the case, which the same seed finds again.
 
-mod record_support;
+use crate::record_support;
 
 use std::path::Path;
 

@@ -2,8 +2,8 @@
 //! keep every bit, every derived message has a fixed size, and a measured
 //! file's size, topics and channel metadata do not depend on its signals.
 
-mod dataset_support;
-mod record_support;
+use crate::dataset_support;
+use crate::record_support;
 
 use std::collections::BTreeMap;
 use std::fs;

@@ -1,7 +1,7 @@
 //! Failed writes leave no file behind and never destroy an existing one;
 //! bad input files give errors that name the file.
 
-mod record_support;
+use crate::record_support;
 
 use std::fs;
 use std::path::Path;

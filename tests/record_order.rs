@@ -1,7 +1,7 @@
 //! The data section is in log-time order (ties by channel id) and the
 //! envelopes have one message per window at the envelope rate.
 
-mod record_support;
+use crate::record_support;
 
 use std::collections::BTreeMap;
 use std::fs;

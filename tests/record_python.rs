@@ -4,9 +4,9 @@
 //! Needs the environment of `tools/python_env.sh` at `$RUBSIM_PYTHON` or
 //! `.venv/bin/python`; fails without it.
 
-mod record_support;
+use crate::record_support;
 
-mod python_env;
+use crate::python_env;
 use python_env::python;
 use std::fs;
 use std::path::Path;

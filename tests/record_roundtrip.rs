@@ -1,7 +1,7 @@
 //! Write → read gives the same recording, bit for bit; writing is
 //! byte-deterministic; the summary lists what was written.
 
-mod record_support;
+use crate::record_support;
 
 use std::fs;
 

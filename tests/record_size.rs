@@ -1,8 +1,8 @@
 //! File size and timing of the benchmark recording: 2 s at 25.6 kHz, 4
 //! accelerometers + truth (4 clean accelerations, contact force x/y).
-//! `cargo test --release --test record_size -- --nocapture` prints them.
+//! `cargo test --release --test integration record_size:: -- --nocapture` prints them.
 
-mod record_support;
+use crate::record_support;
 
 use std::fs;
 use std::time::Instant;

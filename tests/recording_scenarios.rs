@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-mod dataset_support;
-mod python_env;
+use crate::dataset_support;
+use crate::python_env;
 
 use dataset_support::DEFAULT_DRIFT;
 use python_env::python;

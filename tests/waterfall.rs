@@ -5,7 +5,7 @@
 //! PNG is left in the test's scratch folder to look at) the same bytes
 //! twice.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 

@@ -4,7 +4,7 @@
 //! `--max-frequency` above Nyquist and a recording without tach pulses exit
 //! non-zero naming the value, and leave nothing in the output folder.
 
-mod dataset_support;
+use crate::dataset_support;
 
 use std::fs;
 use std::path::Path;
