@@ -10,6 +10,8 @@
 # slurm-wlm and munge are installed with apt-get if missing) and
 # target/release/rubsim (`cargo build --release`; .ci/run's tests build it).
 # KEEP=1 keeps the temporary folder (daemon and job logs) for inspection.
+# `tools/ci_slurm.sh --install` installs the packages only (.ci/run does it
+# while the build runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
@@ -22,7 +24,6 @@ fail() {
     exit 1
 }
 [[ $(id -u) == 0 ]] || fail "needs root (slurmd runs the jobs as the submitting user)"
-[[ -x $rubsim ]] || fail "$rubsim missing: cargo build --release first"
 
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     apt-cache policy slurm-wlm munge
@@ -38,6 +39,8 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
     [[ -z $made_policy ]] || rm -f /usr/sbin/policy-rc.d
 fi
 slurmctld -V
+[[ ${1:-} != --install ]] || exit 0
+[[ -x $rubsim ]] || fail "$rubsim missing: cargo build --release first"
 
 T=$(mktemp -d /tmp/rubsim-ci-slurm.XXXXXX)
 chmod 755 "$T" # munged wants its socket's folders searchable by all
