@@ -11,9 +11,9 @@ use std::time::{Duration, Instant};
 
 use dataset_support::{assert_same_dir, generate, rubsim, run, scratch_dir, short_scenario};
 
-/// 8 recordings of shard 1/2 at one thread: about 10 s, the second writer
-/// and the merge arrive after the first file and are refused within a
-/// second while 7 recordings (≈ 8 s) are still to come.
+/// 8 recordings of shard 1/2 at one thread: 7.5 s alone (2026-12-24), so
+/// the second writer and the merge, refused within a second after the
+/// first file, arrive while 7 recordings (≈ 6.5 s) are still to come.
 const COUNT: &str = "16";
 const SHARD: &str = "1/2";
 

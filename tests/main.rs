@@ -59,3 +59,25 @@ mod speed_profile;
 mod start_from_rest;
 mod waterfall;
 mod waterfall_cli;
+
+/// With `autotests` off a file of `tests/` runs only if it is a module
+/// above: every one must be.
+#[test]
+fn every_file_of_tests_is_a_module_here() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let listed = include_str!("main.rs");
+    let mut missing: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| {
+            let path = e.unwrap().path();
+            let stem = path.file_stem()?.to_str()?.to_string();
+            let is_test = path.extension().is_some_and(|x| x == "rs") && stem != "main";
+            (is_test && !listed.lines().any(|l| l == format!("mod {stem};"))).then_some(stem)
+        })
+        .collect();
+    missing.sort();
+    assert!(
+        missing.is_empty(),
+        "not modules of tests/main.rs: {missing:?}"
+    );
+}
