@@ -248,8 +248,48 @@ struct Stage {
 struct Kernel {
     nu: f64,
     turn: C,
-    first: Vec<C>,
-    second: Vec<C>,
+    first: Split,
+    second: Split,
+}
+
+/// A complex vector held as its real and imaginary parts, so that a
+/// multiply-add over it vectorises; the arithmetic is `Complex`'s, term by
+/// term, so the results are the same to the bit.
+struct Split {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Split {
+    fn zeros(n: usize) -> Split {
+        Split {
+            re: vec![0.0; n],
+            im: vec![0.0; n],
+        }
+    }
+
+    fn push(&mut self, v: C) {
+        self.re.push(v.re);
+        self.im.push(v.im);
+    }
+
+    fn at(&self, k: usize) -> C {
+        C::new(self.re[k], self.im[k])
+    }
+
+    fn iter(&self) -> impl Iterator<Item = C> + '_ {
+        (self.re.iter().zip(&self.im)).map(|(&re, &im)| C::new(re, im))
+    }
+
+    /// self += b s, element by element (`Complex`'s product b · s).
+    fn add_scaled(&mut self, b: &Split, s: C) {
+        for ((xr, xi), (br, bi)) in
+            (self.re.iter_mut().zip(self.im.iter_mut())).zip(b.re.iter().zip(&b.im))
+        {
+            *xr += br * s.re - bi * s.im;
+            *xi += br * s.im + bi * s.re;
+        }
+    }
 }
 
 impl Stage {
@@ -266,7 +306,7 @@ impl Stage {
             .map(|((re, im), l)| {
                 let nu = l.frequency(speeds);
                 let participation = modes.participation_of_phasor(re, im);
-                let (mut first, mut second) = (Vec::new(), Vec::new());
+                let (mut first, mut second) = (Split::zeros(0), Split::zeros(0));
                 for (l, b) in lambda.iter().zip(participation) {
                     let inverse = 1.0 / (C::new(0.0, nu) - l);
                     first.push(b * inverse);
@@ -281,7 +321,7 @@ impl Stage {
             })
             .collect();
         let observation: Vec<Vec<C>> = outputs.iter().map(|o| o.observation(&modes)).collect();
-        let sum = |c: &[C], x: &[C]| c.iter().zip(x).map(|(c, x)| c * x).sum::<C>();
+        let sum = |c: &[C], x: &Split| c.iter().zip(x.iter()).map(|(c, x)| c * x).sum::<C>();
         let kept = |per_mode: &dyn Fn(usize) -> C| {
             let mut free = Free::zeros(modes.pairs().len());
             for (i, &(k, _)) in modes.pairs().iter().enumerate() {
@@ -306,11 +346,11 @@ impl Stage {
         }
     }
 
-    /// A modal vector over every mode (the free part ξ, or a part of it)
-    /// folded onto the kept modes, added to `free`.
-    fn add_folded(&self, free: &mut Free, full: &[C]) {
+    /// A modal vector over every mode (the free part ξ, or a part of it;
+    /// mode k's entry `full(k)`) folded onto the kept modes, added to `free`.
+    fn add_folded(&self, free: &mut Free, full: impl Fn(usize) -> C) {
         for (i, &(k, partner)) in self.modes.pairs().iter().enumerate() {
-            let v = full[k] + partner.map_or(C::new(0.0, 0.0), |j| full[j].conj());
+            let v = full(k) + partner.map_or(C::new(0.0, 0.0), |j| full(j).conj());
             free.re[i] += v.re;
             free.im[i] += v.im;
         }
@@ -319,7 +359,7 @@ impl Stage {
     /// `full` folded onto the kept modes.
     fn fold(&self, full: &[C]) -> Free {
         let mut free = Free::zeros(self.modes.pairs().len());
-        self.add_folded(&mut free, full);
+        self.add_folded(&mut free, |k| full[k]);
         free
     }
 
@@ -346,7 +386,7 @@ impl Stage {
     fn particular(&self, value: &[C], slope: &[C]) -> Vec<C> {
         let mut eta = vec![C::new(0.0, 0.0); self.modes.eigenvalues().len()];
         for ((k, v), d) in self.kernels.iter().zip(value).zip(slope) {
-            for ((e, a), b) in eta.iter_mut().zip(&k.first).zip(&k.second) {
+            for ((e, a), b) in eta.iter_mut().zip(k.first.iter()).zip(k.second.iter()) {
                 *e += a * v - b * d;
             }
         }
@@ -537,7 +577,13 @@ fn locked_response(
         InitialState::Rest => vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()],
     };
     let mut free = stage.fold(&knots.free_part(&stage, eta));
-    let (mut sums, mut lanes) = (vec![0.0; outputs.len()], vec![[0.0; LANES]; outputs.len()]);
+    // Per output: the free part, the forced (particular) part and the
+    // direct part of an acceleration, this step.
+    let (mut sums, mut forced, mut direct) = (
+        vec![0.0; outputs.len()],
+        vec![0.0; outputs.len()],
+        vec![0.0; outputs.len()],
+    );
     let mut segment = 0;
     for k in 0..grid.len {
         let t_start = time(k);
@@ -563,25 +609,29 @@ fn locked_response(
             );
         }
         knots.step(&stage);
-        free.step(&stage.decay, &stage.observation, &mut sums, &mut lanes);
+        free.step(&stage.decay, &stage.observation, &mut sums);
         let t = t_start + h;
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
         // continuous there, only the direct part of an acceleration jumps.
         let after_kink = is_kink(k + 1).then(|| amplitudes(read_time(k + 1)));
         let force_now = after_kink.as_deref().unwrap_or(&knots.value);
-        for (((o, free), out), (transfer, direct)) in (outputs.iter().zip(&sums))
+        let (value, slope) = (&knots.value, &knots.slope);
+        sum_over_forces(&stage.transfer, &mut forced, |&(p, q), f| {
+            (p * value[f] - q * slope[f]).re
+        });
+        sum_over_forces(&feedthrough, &mut direct, |d, f| (d * force_now[f]).re);
+        for ((((o, free), out), forced), direct) in (outputs.iter().zip(&sums))
             .zip(series.iter_mut())
-            .zip(stage.transfer.iter().zip(&feedthrough))
+            .zip(&forced)
+            .zip(&direct)
         {
             if k < o.from {
                 continue;
             }
-            let mut y = free + knots.forced(transfer);
+            let mut y = free + forced;
             if o.quantity == Quantity::Acceleration {
-                y += (direct.iter().zip(force_now))
-                    .map(|(d, g)| (d * g).re)
-                    .sum::<f64>();
+                y += direct;
             }
             if !y.is_finite() {
                 return Err(SimError::BlowUp {
@@ -648,39 +698,32 @@ impl Free {
     }
 
     /// One step: ζ ← e^{λh} ζ (`by`), then each observation's Σ Re(c_k ζ_k)
-    /// into `sums` (one per observation), in one pass over the kept modes,
-    /// [`LANES`] at a time so it vectorises (the partial sums in a fixed
-    /// order: the same bytes on every machine and thread count).
-    fn step(
-        &mut self,
-        by: &Free,
-        observations: &[Free],
-        sums: &mut [f64],
-        lanes: &mut [[f64; LANES]],
-    ) {
-        lanes.iter_mut().for_each(|l| *l = [0.0; LANES]);
+    /// into `sums` (one per observation), [`LANES`] kept modes at a time so
+    /// it vectorises: a pass that decays ζ, then one per observation with
+    /// its partial sums in registers (in a fixed order: the same bytes on
+    /// every machine and thread count).
+    fn step(&mut self, by: &Free, observations: &[Free], sums: &mut [f64]) {
         let groups = (self
             .re
             .chunks_exact_mut(LANES)
             .zip(self.im.chunks_exact_mut(LANES)))
         .zip(by.re.chunks_exact(LANES).zip(by.im.chunks_exact(LANES)));
-        for (g, ((zr, zi), (dr, di))) in groups.enumerate() {
-            let (mut re, mut im) = ([0.0; LANES], [0.0; LANES]);
+        for ((zr, zi), (dr, di)) in groups {
             for l in 0..LANES {
-                re[l] = zr[l] * dr[l] - zi[l] * di[l];
-                im[l] = zr[l] * di[l] + zi[l] * dr[l];
+                let re = zr[l] * dr[l] - zi[l] * di[l];
+                zi[l] = zr[l] * di[l] + zi[l] * dr[l];
+                zr[l] = re;
             }
-            zr.copy_from_slice(&re);
-            zi.copy_from_slice(&im);
-            let at = g * LANES..(g + 1) * LANES;
-            for (lane, c) in lanes.iter_mut().zip(observations) {
-                let (cr, ci) = (&c.re[at.clone()], &c.im[at.clone()]);
+        }
+        for (sum, c) in sums.iter_mut().zip(observations) {
+            let mut lane = [0.0; LANES];
+            let groups = (self.re.chunks_exact(LANES).zip(self.im.chunks_exact(LANES)))
+                .zip(c.re.chunks_exact(LANES).zip(c.im.chunks_exact(LANES)));
+            for ((re, im), (cr, ci)) in groups {
                 for l in 0..LANES {
                     lane[l] += cr[l] * re[l] - ci[l] * im[l];
                 }
             }
-        }
-        for (sum, lane) in sums.iter_mut().zip(lanes.iter()) {
             *sum = (lane[0] + lane[1]) + (lane[2] + lane[3]);
         }
     }
@@ -788,7 +831,7 @@ impl Knots {
         }
         let old = std::mem::take(&mut self.rate);
         self.aim(stage, end);
-        let mut jump = vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()];
+        let mut jump = Split::zeros(stage.modes.eigenvalues().len());
         for ((((k, new), old), turn), (before, start)) in (stage.kernels.iter())
             .zip(&self.rate)
             .zip(&old)
@@ -797,17 +840,13 @@ impl Knots {
         {
             let (step, bend) = (turn * (before - start), turn * (new - old));
             if step != C::new(0.0, 0.0) {
-                for (x, a) in jump.iter_mut().zip(&k.first) {
-                    *x += a * step;
-                }
+                jump.add_scaled(&k.first, step);
             }
             if bend != C::new(0.0, 0.0) {
-                for (x, b) in jump.iter_mut().zip(&k.second) {
-                    *x += b * bend;
-                }
+                jump.add_scaled(&k.second, bend);
             }
         }
-        stage.add_folded(free, &jump);
+        stage.add_folded(free, |k| jump.at(k));
     }
 
     /// Advances the forces by one step.
@@ -839,12 +878,19 @@ impl Knots {
         (total.im.iter_mut().zip(&free.im)).for_each(|(t, f)| *t += f);
         stage.unfold(&total)
     }
+}
 
-    /// An output's particular response now, Re Σ_f (P_f value_f − Q_f slope_f).
-    fn forced(&self, transfer: &[(C, C)]) -> f64 {
-        (transfer.iter().zip(self.value.iter().zip(&self.slope)))
-            .map(|((p, q), (v, d))| (p * v - q * d).re)
-            .sum()
+/// Σ_f term(row[f], f) over the forces f into `sums`, one per row (an
+/// output's per-force coefficients): the forces outermost, so the rows'
+/// sums run side by side instead of one long chain after another. Each
+/// still adds in force order from −0.0, as `Iterator::sum` does.
+fn sum_over_forces<T>(rows: &[Vec<T>], sums: &mut [f64], term: impl Fn(&T, usize) -> f64) {
+    sums.fill(-0.0);
+    let forces = rows.first().map_or(0, Vec::len);
+    for f in 0..forces {
+        for (sum, row) in sums.iter_mut().zip(rows) {
+            *sum += term(&row[f], f);
+        }
     }
 }
 
