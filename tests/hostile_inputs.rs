@@ -425,6 +425,15 @@ fn build() -> Corpus {
         &[("jitter_s = 2.0e-6", "jitter_s = 0.01")],
         &["tach.jitter_s` = 0.01", "pulses stay in order"],
     );
+    // At the fastest spool any draw can reach: 2700 rpm × 1.015 × 1.7 × 1.01
+    // at the 0.5 % drift's peak (× 1.028), 4839 rpm. 1.28 ms is under 0.1 ×
+    // the pulse period at the set points' bounds (1.31 ms), over it there
+    // (1.24 ms).
+    c.scenario(
+        "tach_jitter_reorders_pulses_at_the_fastest_draw",
+        &[("jitter_s = 2.0e-6", "jitter_s = 1.28e-3")],
+        &["tach.jitter_s` = 0.00128", "pulses stay in order"],
+    );
     c.scenario(
         "snr_noise_of_a_silent_engine",
         &[

@@ -13,17 +13,21 @@
 //!   output rate, by `scenario::check`);
 //! - the tachometer's fields, its pulse count and a jitter that cannot
 //!   reorder pulses;
+//! - the fastest speed of those checks is the worst any draw can reach: set
+//!   points, per-recording offsets and drift peaks all at their bounds;
 //! - a noise level set by SNR has a signal to refer to.
 
 use std::collections::BTreeSet;
 use std::path::Path;
 
+use super::param::Param;
 use super::scenario::{DatasetFile, Orientation};
 use crate::input::{Checker, InputError};
 use crate::limits::{MAX_BLADES, MAX_RUN_SAMPLES, MAX_STEPS};
 use crate::model::Model;
 use crate::sensor::tach::MAX_PULSES;
 use crate::sim::output::output_decimator;
+use crate::sim::speed::SpeedProfile;
 use crate::units::rad_per_s_from_rpm;
 
 /// Simulated time around a recording for the filters (s): the recorder's
@@ -92,7 +96,7 @@ pub(super) fn check(f: &DatasetFile, model: &Model, path: &Path) -> Result<(), I
     f.tach
         .validate()
         .map_err(|e| c.fail("tach", "rejected", &e.to_string()))?;
-    let fastest_rpm = f.operating.speed_rpm.bounds().1 * f.operating.ratio.bounds().1.max(1.0);
+    let fastest_rpm = fastest_rpm(f).into_iter().fold(0.0, f64::max);
     let pulses = fastest_rpm / 60.0 * g.duration;
     if pulses > MAX_PULSES {
         return Err(c.fail(
@@ -128,12 +132,26 @@ fn finest_oversampling(f: &DatasetFile) -> f64 {
     let mut step = 0.25 * period;
     if w.rub_single_point + w.rub_multi_point > 0.0 {
         let beta = f.rub.dent_half_width_deg.bounds().0.to_radians();
-        let fastest =
-            f.operating.speed_rpm.bounds().1 * (1.0 + f.operating.speed_variation.bounds().1);
-        let omega = rad_per_s_from_rpm(fastest);
+        let omega = rad_per_s_from_rpm(fastest_rpm(f)[0]);
         step = step.min(2.0 * beta / omega / g.steps_per_dent as f64);
     }
     (period / step).ceil()
+}
+
+/// The fastest inner and outer spool speeds (rpm) any draw can reach: the
+/// build's set points at their upper bounds, the recording's offsets at
+/// theirs, and the drifts at their peaks ([`SpeedProfile::drift_peak`]).
+/// The outer spool follows κ Ω1(t), the inner drift included, or drifts on
+/// its own around κ × the set point: the larger of the two peaks.
+fn fastest_rpm(f: &DatasetFile) -> [f64; 2] {
+    let o = &f.operating;
+    let high = |p: &Param| p.bounds().1;
+    let [inner, outer] = o
+        .drifts()
+        .map(|(_, percent, _)| 1.0 + SpeedProfile::drift_peak(high(percent).max(0.0) / 100.0));
+    let set = high(&o.speed_rpm) * (1.0 + high(&o.speed_variation));
+    let ratio = high(&o.ratio) * (1.0 + high(&o.ratio_variation));
+    [set * inner, set * ratio * inner.max(outer)]
 }
 
 /// Probes a draw records: x and/or y of every sensor node.

@@ -115,6 +115,21 @@ impl SpeedProfile {
         p
     }
 
+    /// The largest relative excursion |Ω/Ω̄ − 1| (1) of any drift of RMS
+    /// `relative` (1), whatever its seed: its sinusoids all in phase,
+    /// √(2 × 16) × `relative` (5.7 × the RMS).
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let drift = SpeedProfile::drift(300.0, 0.005, 2.0, 7);
+    /// let peak = SpeedProfile::drift_peak(0.005);
+    /// assert!((peak - 0.005 * 32f64.sqrt()).abs() < 1e-15);
+    /// assert!((0..20_000).all(|k| (drift.speed(k as f64 * 1e-3) / 300.0 - 1.0).abs() <= peak));
+    /// ```
+    pub fn drift_peak(relative: f64) -> f64 {
+        relative * (2.0 * DRIFT_COMPONENTS as f64).sqrt()
+    }
+
     /// A drift around Ω̄ (rad/s) of RMS `relative` (1) over (0,
     /// `bandwidth_hz`], from `seed`: frequencies one per equal sub-band at
     /// a random place in it, phases uniform.
