@@ -617,10 +617,16 @@ fn locked_response(
         let after_kink = is_kink(k + 1).then(|| amplitudes(read_time(k + 1)));
         let force_now = after_kink.as_deref().unwrap_or(&knots.value);
         let (value, slope) = (&knots.value, &knots.slope);
-        sum_over_forces(&stage.transfer, &mut forced, |&(p, q), f| {
+        // Only the outputs recording by now, and the direct part only of
+        // the accelerations.
+        let live = |o: usize| k >= outputs[o].from;
+        sum_over_forces(&stage.transfer, &mut forced, live, |&(p, q), f| {
             (p * value[f] - q * slope[f]).re
         });
-        sum_over_forces(&feedthrough, &mut direct, |d, f| (d * force_now[f]).re);
+        let accelerating = |o: usize| live(o) && outputs[o].quantity == Quantity::Acceleration;
+        sum_over_forces(&feedthrough, &mut direct, accelerating, |d, f| {
+            (d * force_now[f]).re
+        });
         for ((((o, free), out), forced), direct) in (outputs.iter().zip(&sums))
             .zip(series.iter_mut())
             .zip(&forced)
@@ -881,15 +887,23 @@ impl Knots {
 }
 
 /// Σ_f term(row[f], f) over the forces f into `sums`, one per row (an
-/// output's per-force coefficients): the forces outermost, so the rows'
-/// sums run side by side instead of one long chain after another. Each
-/// still adds in force order from −0.0, as `Iterator::sum` does.
-fn sum_over_forces<T>(rows: &[Vec<T>], sums: &mut [f64], term: impl Fn(&T, usize) -> f64) {
+/// output's per-force coefficients) that is `wanted` (by index; the others
+/// are left at −0.0): the forces outermost, so the rows' sums run side by
+/// side instead of one long chain after another. Each still adds in force
+/// order from −0.0, as `Iterator::sum` does.
+fn sum_over_forces<T>(
+    rows: &[Vec<T>],
+    sums: &mut [f64],
+    wanted: impl Fn(usize) -> bool,
+    term: impl Fn(&T, usize) -> f64,
+) {
     sums.fill(-0.0);
     let forces = rows.first().map_or(0, Vec::len);
     for f in 0..forces {
-        for (sum, row) in sums.iter_mut().zip(rows) {
-            *sum += term(&row[f], f);
+        for (o, (sum, row)) in sums.iter_mut().zip(rows).enumerate() {
+            if wanted(o) {
+                *sum += term(&row[f], f);
+            }
         }
     }
 }
