@@ -49,6 +49,18 @@ def sha256_file(path) -> str:
     return h.hexdigest()
 
 
+def mismatch_warning(manifest_sha: str, suite: Suite) -> str:
+    """What a build whose manifest differs from the published one says: the
+    rubsim that ran draws other data, and which commit draws the published."""
+    text = (f"warning: manifest sha256 {manifest_sha} differs from the suite's published "
+            f"{suite.manifest_sha256}: this rubsim draws other data than the published suite")
+    if suite.built_with:
+        text += (f"; the published data was built by rubsim at commit {suite.built_with}: "
+                 f"`git worktree add ../rubsim-{suite.built_with[:7]} {suite.built_with}`, build it "
+                 f"(cargo build --release) and pass its target/release/rubsim as --rubsim (or $RUBSIM)")
+    return text
+
+
 def _run(args, log) -> None:
     log(f"$ {' '.join(str(a) for a in args)}")
     done = subprocess.run([str(a) for a in args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -96,6 +108,7 @@ def build(suite: Suite, out, rubsim=None, jobs=None, log=print) -> dict:
         "classes": info["classes"],
         "manifest_sha256": manifest_sha,
         "published_manifest_sha256": suite.manifest_sha256 or None,
+        "published_built_with": suite.built_with or None,
         "manifest_matches_published": (manifest_sha == suite.manifest_sha256) if suite.manifest_sha256 else None,
         "tasks_sha256": sha256_file(out / "tasks.csv"),
         "features_sha256": sha256_file(out / "features.csv"),
@@ -111,8 +124,7 @@ def build(suite: Suite, out, rubsim=None, jobs=None, log=print) -> dict:
     for name, reason in skipped.items():
         log(f"split {name} skipped: {reason}")
     if content["manifest_matches_published"] is False:
-        log(f"warning: manifest sha256 {manifest_sha} differs from the suite's published "
-            f"{suite.manifest_sha256}: this rubsim draws other data than the published suite")
+        log(mismatch_warning(manifest_sha, suite))
     log(f"suite {suite.name}: manifest sha256 {manifest_sha}, {len(rows)} recordings, "
         f"{len(content['tasks'])} tasks")
     return content

@@ -125,6 +125,7 @@ def write(folder, suite_json, scores: dict, audit=None, skipped_baselines=None, 
     identity = {k: suite_json[k] for k in ("suite", "suite_file", "manifest_sha256", "published_manifest_sha256",
                                            "manifest_matches_published", "tasks_sha256", "features_sha256",
                                            "dataset_identity", "classes")}
+    identity["published_built_with"] = suite_json.get("published_built_with")
     content = {"suite": identity, "skipped_splits": suite_json["skipped_splits"], "counts": suite_json["counts"],
                "predictions": _light(scores), "skipped_baselines": skipped_baselines or {},
                "audit": audit, "timings_s": timings or {}, "figures": made}
@@ -138,7 +139,10 @@ def write(folder, suite_json, scores: dict, audit=None, skipped_baselines=None, 
              f"- manifest sha256 `{suite_json['manifest_sha256']}`"
              + ("" if suite_json["published_manifest_sha256"] is None else
                 (" (= the published hash)" if suite_json["manifest_matches_published"] else
-                 f" (**differs from the published `{suite_json['published_manifest_sha256']}`**)")),
+                 f" (**differs from the published `{suite_json['published_manifest_sha256']}`**"
+                 + ("" if not suite_json.get("published_built_with") else
+                    f", which rubsim commit `{suite_json['published_built_with']}` builds")
+                 + ")")),
              f"- tasks.csv sha256 `{suite_json['tasks_sha256']}`, features.csv sha256 `{suite_json['features_sha256']}`"]
     for split, reason in suite_json["skipped_splits"].items():
         lines.append(f"- split `{split}` skipped: {reason}")

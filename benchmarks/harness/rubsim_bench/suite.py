@@ -8,6 +8,7 @@ manifest when the suite is built (``tasks.freeze``). Format (TOML)::
     scenario = "../scenarios/default.toml"   # relative to the suite file
     count = 600                              # recordings
     manifest_sha256 = "…"                    # published hash of the built manifest (optional)
+    built_with = "…"                         # the rubsim commit that built it (with manifest_sha256)
 
     [bootstrap]                              # confidence intervals
     resamples = 1000
@@ -36,6 +37,7 @@ manifest when the suite is built (``tasks.freeze``). Format (TOML)::
 
 from __future__ import annotations
 
+import re
 import tomllib
 from dataclasses import dataclass, field
 from fnmatch import fnmatch
@@ -95,6 +97,7 @@ class Suite:
     splits: tuple
     tasks: tuple
     manifest_sha256: str = ""
+    built_with: str = ""  # the rubsim git commit that built the published manifest
     bootstrap_resamples: int = 1000
     bootstrap_seed: int = 0
     features_args: tuple = field(default=())
@@ -165,6 +168,20 @@ def _task(t, where, split_names) -> Task:
                 tuple(t.get("classes", ())), t.get("unit", ""))
 
 
+def _built_with(t, where) -> str:
+    """The commit that built the published manifest: a git hash (7–40 hex
+    digits), only beside ``manifest_sha256`` (main may change the bytes
+    rubsim draws; this commit reproduces the published ones)."""
+    if "built_with" not in t:
+        return ""
+    commit = _need(t, "built_with", str, where)
+    if not re.fullmatch(r"[0-9a-f]{7,40}", commit):
+        raise SuiteError(f"{where}: `built_with` = {commit!r}: allowed: a git commit hash, 7 to 40 lower-case hex digits")
+    if not t.get("manifest_sha256"):
+        raise SuiteError(f"{where}: `built_with` = {commit!r} without `manifest_sha256`: it names what built that hash")
+    return commit
+
+
 def load(path) -> Suite:
     """Reads and checks a suite file; SuiteError names what is wrong."""
     path = Path(path).resolve()
@@ -189,7 +206,7 @@ def load(path) -> Suite:
         raise SuiteError(f"{where}: scenario {scenario}: no such file")
     boot, report, audit = t.get("bootstrap", {}), t.get("report", {}), t.get("audit", {})
     return Suite(path, _need(t, "name", str, where), scenario, count, splits, tasks,
-                 t.get("manifest_sha256", ""), int(boot.get("resamples", 1000)),
+                 t.get("manifest_sha256", ""), _built_with(t, where), int(boot.get("resamples", 1000)),
                  int(boot.get("seed", 0)), tuple(t.get("features_args", ())),
                  report.get("severity_label", "severity_grade"), report.get("snr_parameter", ""),
                  tuple(audit.get("parameters", ("operating.speed_rpm", "operating.ratio"))))
