@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod bounded_read;
 pub mod cli;
 pub mod dataset;
+mod dot;
 pub mod fe;
 pub mod features;
 pub mod input;

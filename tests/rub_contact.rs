@@ -4,7 +4,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use rubsim::rub::{Clearance, ContactLaw, DampingRate, Dent, DentProfile, TipGap};
+use rubsim::rub::{BladeAngle, Clearance, ContactLaw, DampingRate, Dent, DentProfile, TipGap};
 
 fn law() -> ContactLaw {
     ContactLaw {
@@ -32,7 +32,7 @@ fn friction_is_tangential_and_opposes_the_blade_tip_at_every_angle() {
         let disp = [1.2e-3 * er[0], 1.2e-3 * er[1]];
         let f = law.blade_force(
             &TipGap::fixed(&gap),
-            theta,
+            &BladeAngle::new(theta),
             250.0,
             disp,
             [0.0; 2],
@@ -81,7 +81,14 @@ fn friction_work_per_revolution_is_negative() {
             -radius * whirl * (whirl * t).sin(),
             radius * whirl * (whirl * t).cos(),
         ];
-        let f = law.blade_force(&TipGap::fixed(&clearance), theta, spin, disp, vel, onset);
+        let f = law.blade_force(
+            &TipGap::fixed(&clearance),
+            &BladeAngle::new(theta),
+            spin,
+            disp,
+            vel,
+            onset,
+        );
         onset = if f.penetration > 0.0 {
             onset.or(Some(f.rate))
         } else {
@@ -144,14 +151,35 @@ fn derivatives_match(law: ContactLaw) {
     let (theta, spin, onset): (f64, f64, Option<f64>) = (0.7, 250.0, Some(5.0));
     let disp = [1.1e-3 * theta.cos() + 1e-5, 1.1e-3 * theta.sin()];
     let vel = [0.3, -0.2];
-    let base = law.blade_force(&TipGap::fixed(&gap), theta, spin, disp, vel, onset);
+    let base = law.blade_force(
+        &TipGap::fixed(&gap),
+        &BladeAngle::new(theta),
+        spin,
+        disp,
+        vel,
+        onset,
+    );
     for j in 0..2 {
         let h = 1e-9;
         let (mut dp, mut vp) = (disp, vel);
         dp[j] += h;
         vp[j] += 1e-6;
-        let fd = law.blade_force(&TipGap::fixed(&gap), theta, spin, dp, vel, onset);
-        let fv = law.blade_force(&TipGap::fixed(&gap), theta, spin, disp, vp, onset);
+        let fd = law.blade_force(
+            &TipGap::fixed(&gap),
+            &BladeAngle::new(theta),
+            spin,
+            dp,
+            vel,
+            onset,
+        );
+        let fv = law.blade_force(
+            &TipGap::fixed(&gap),
+            &BladeAngle::new(theta),
+            spin,
+            disp,
+            vp,
+            onset,
+        );
         for i in 0..2 {
             let num_d = (fd.force[i] - base.force[i]) / h;
             let num_v = (fv.force[i] - base.force[i]) / 1e-6;

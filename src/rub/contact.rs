@@ -64,6 +64,45 @@ pub enum DampingRate {
     Disk,
 }
 
+/// A blade's angle θ (rad) with its cosine and sine. A rotor's blades sit
+/// fixed angles apart, so theirs follow from the shaft's by a fixed
+/// rotation ([`BladeAngle::turned`]): one sine and cosine per evaluation of
+/// the rub, not one per blade.
+///
+/// ```
+/// use rubsim::rub::BladeAngle;
+/// let blade = BladeAngle::new(1.9).turned(&BladeAngle::new(0.4));
+/// let exact = BladeAngle::new(2.3);
+/// assert!((blade.cos - exact.cos).abs() < 1e-15 && (blade.sin - exact.sin).abs() < 1e-15);
+/// assert_eq!(blade.angle, 1.9 + 0.4);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BladeAngle {
+    /// θ (rad).
+    pub angle: f64,
+    /// cos θ.
+    pub cos: f64,
+    /// sin θ.
+    pub sin: f64,
+}
+
+impl BladeAngle {
+    /// The angle θ (rad) with its cosine and sine.
+    pub fn new(angle: f64) -> BladeAngle {
+        let (sin, cos) = angle.sin_cos();
+        BladeAngle { angle, cos, sin }
+    }
+
+    /// θ + `by`.θ, its cosine and sine by the angle-addition formulas.
+    pub fn turned(&self, by: &BladeAngle) -> BladeAngle {
+        BladeAngle {
+            angle: self.angle + by.angle,
+            cos: self.cos * by.cos - self.sin * by.sin,
+            sin: self.sin * by.cos + self.cos * by.sin,
+        }
+    }
+}
+
 /// Material and friction constants of the blade-casing contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
@@ -131,21 +170,21 @@ impl ContactLaw {
         )
     }
 
-    /// Force of one blade at angle θ (rad) on the rotor, for relative
+    /// Force of one blade at `blade`'s angle θ on the rotor, for relative
     /// displacement d (m), velocity ḋ (m/s), spin Ω1 (rad/s), the gap it
     /// sees and onset rate δ̇* (m/s; pass the current rate for a new
     /// contact).
     pub fn blade_force(
         &self,
         gap: &TipGap,
-        angle: f64,
+        blade: &BladeAngle,
         spin: f64,
         disp: [f64; 2],
         vel: [f64; 2],
         onset_rate: Option<f64>,
     ) -> BladeForce {
-        let (c, s) = (angle.cos(), angle.sin());
-        let (profile, slope) = gap.clearance.at(angle);
+        let (c, s) = (blade.cos, blade.sin);
+        let (profile, slope) = gap.clearance.at(blade.angle);
         let radial = disp[0] * c + disp[1] * s;
         let tangential = -disp[0] * s + disp[1] * c;
         let penetration = radial - profile + gap.closing;

@@ -10,4 +10,4 @@ pub mod contact;
 
 pub use clearance::{Clearance, Dent, DentProfile};
 pub use closure::Closure;
-pub use contact::{BladeForce, ContactLaw, DampingRate, TipGap};
+pub use contact::{BladeAngle, BladeForce, ContactLaw, DampingRate, TipGap};

@@ -14,9 +14,12 @@
 //! beyond the record is taken as zero: the first and last
 //! [`Decimator::edge_outputs`] output samples see that truncation.
 
+use std::collections::BTreeMap;
 use std::f64::consts::PI;
+use std::sync::Mutex;
 
 use super::error::{Result, require};
+use crate::dot::dot;
 
 /// Low-pass FIR plus integer down-sampling. Build with [`lowpass_decimator`].
 #[derive(Debug, Clone, PartialEq)]
@@ -77,13 +80,39 @@ pub fn lowpass_decimator(
             stopband_hz,
             "far enough above passband_hz for ≤ 16385 taps at this attenuation (decimate in stages)",
         )?;
-        kaiser_lowpass(passband, stopband, attenuation_db)
+        designed(passband, stopband, attenuation_db)
     };
     Ok(Decimator {
         factor,
         input_rate_hz,
         taps,
     })
+}
+
+/// Designs kept by [`designed`]: a dataset's recordings ask for the same
+/// few filters again and again; more distinct ones than this (sample rates
+/// drawn per recording) start the store afresh, so it stays small.
+const KEPT_DESIGNS: usize = 64;
+
+/// [`kaiser_lowpass`], each design made once per process: the design's
+/// check costs ∝ taps² (3.5 % of a healthy recording when made anew each
+/// time), and the same edges give the same taps, so nothing else changes.
+fn designed(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64> {
+    type Store = BTreeMap<[u64; 3], Vec<f64>>;
+    static DESIGNS: Mutex<Store> = Mutex::new(BTreeMap::new());
+    let key = [passband, stopband, attenuation_db].map(f64::to_bits);
+    let known = |store: &Store| store.get(&key).cloned();
+    if let Some(taps) = DESIGNS.lock().ok().as_deref().and_then(known) {
+        return taps;
+    }
+    let taps = kaiser_lowpass(passband, stopband, attenuation_db);
+    if let Ok(mut store) = DESIGNS.lock() {
+        if store.len() >= KEPT_DESIGNS {
+            store.clear();
+        }
+        store.insert(key, taps.clone());
+    }
+    taps
 }
 
 /// Longest filter designed. The design check costs ∝ taps² (15 ms at 461
@@ -126,12 +155,13 @@ fn kaiser_lowpass(passband: f64, stopband: f64, attenuation_db: f64) -> Vec<f64>
 }
 
 /// 2·half + 1 taps of the sinc with `cutoff` (cycles/sample) under a Kaiser
-/// window of shape `beta`, normalised to unit DC gain.
+/// window of shape `beta`, normalised to unit DC gain; symmetric bit for
+/// bit (each tap computed at |m|), which [`Decimator::process`] relies on.
 fn kaiser_sinc(half: usize, cutoff: f64, beta: f64) -> Vec<f64> {
     let i0_beta = bessel_i0(beta);
     let mut taps: Vec<f64> = (0..=2 * half)
         .map(|n| {
-            let m = n as f64 - half as f64;
+            let m = (n as f64 - half as f64).abs();
             let r = m / half as f64;
             let window = bessel_i0(beta * (1.0 - r * r).max(0.0).sqrt()) / i0_beta;
             let sinc = if m == 0.0 {
@@ -185,16 +215,23 @@ impl Decimator {
     /// `factor`-th sample, starting with sample 0: ⌈len/factor⌉ outputs,
     /// output k at time k / fs_out.
     pub fn process(&self, input: &[f64]) -> Vec<f64> {
-        let half = self.taps.len() / 2;
+        let (len, half) = (self.taps.len(), self.taps.len() / 2);
         (0..input.len().div_ceil(self.factor))
             .map(|k| {
                 let centre = k * self.factor;
-                // y[c] = Σ_j h[j] x[c + half − j], over the j that stay in the record.
-                let first = (centre + half + 1).saturating_sub(input.len());
-                let last = (centre + half).min(self.taps.len() - 1);
-                (first..=last)
-                    .map(|j| self.taps[j] * input[centre + half - j])
-                    .sum()
+                match (centre.checked_sub(half), centre + half < input.len()) {
+                    // The taps are symmetric, so y[c] = Σ_j h[j] x[c − half + j]:
+                    // a dot product over the record (eight partial sums).
+                    (Some(from), true) => dot(&self.taps, &input[from..from + len]),
+                    // y[c] = Σ_j h[j] x[c + half − j], over the j that stay in the record.
+                    _ => {
+                        let first = (centre + half + 1).saturating_sub(input.len());
+                        let last = (centre + half).min(len - 1);
+                        (first..=last)
+                            .map(|j| self.taps[j] * input[centre + half - j])
+                            .sum()
+                    }
+                }
             })
             .collect()
     }

@@ -33,9 +33,10 @@ use super::propagate::{Segment, segments};
 use super::scenario::{Quantity, Rub, Scenario};
 use super::scheme::Scheme;
 use super::speed::SpoolSpeeds;
+use crate::dot::dot;
 use crate::modal::ReducedSystem;
 use crate::model::DOF_PER_NODE;
-use crate::rub::BladeForce;
+use crate::rub::{BladeAngle, BladeForce};
 
 /// Relative displacement above which a run counts as blown up (m): two
 /// orders of magnitude beyond any blade-tip clearance.
@@ -135,27 +136,6 @@ fn matvec(a: &[f64], x: &[f64], y: &mut [f64]) {
     for (yi, row) in y.iter_mut().zip(a.chunks_exact(r)) {
         *yi = dot(row, x);
     }
-}
-
-/// Dot product with eight independent partial sums: the hot loop of every
-/// step, written so the compiler can keep it in vector registers (a single
-/// running sum is one long dependency chain). Deterministic: the summation
-/// order depends only on the length.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut acc = [0.0; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f64 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..8 {
-            acc[k] += x[k] * y[k];
-        }
-    }
-    acc.iter().sum::<f64>() + tail
 }
 
 /// A relative displacement (m) and velocity (m/s), x and y.
@@ -260,6 +240,8 @@ pub struct Integrator<'a> {
     /// Where the speed is re-sampled (one segment at a constant speed).
     segments: Vec<Segment>,
     reduced: &'a ReducedSystem,
+    /// Blade b's angle ahead of the shaft's, 2π (b + 1)/N (rad), with a rub.
+    blade_offsets: Vec<BladeAngle>,
 }
 
 /// The linear response each element sees: its displacement and velocity
@@ -335,6 +317,11 @@ impl<'a> Integrator<'a> {
                 outer_speed: scenario.ratio * scenario.spin,
             }],
             reduced,
+            blade_offsets: (scenario.rub.iter())
+                .flat_map(|r| {
+                    (0..r.blades).map(|b| BladeAngle::new(TAU * (b + 1) as f64 / r.blades as f64))
+                })
+                .collect(),
         };
         if !integrator.speeds.is_constant() {
             let tolerance =
@@ -454,6 +441,8 @@ impl<'a> Integrator<'a> {
         let mut force_n = vec![[0.0; 2]; m];
         let mut effective = self.effective(0);
         let mut next_segment = 1;
+        // The inner spool at the end of each step, for the blades' angles.
+        let mut inner = rub.map(|_| (self.speeds.inner).states_on(self.plan.start + dt, dt));
         for step in 0..self.plan.steps {
             if (self.segments.get(next_segment)).is_some_and(|sg| sg.first_step == step) {
                 effective = self.effective(next_segment);
@@ -491,6 +480,8 @@ impl<'a> Integrator<'a> {
                 .collect();
             let step_state = Step {
                 t,
+                inner: (inner.as_mut().and_then(Iterator::next))
+                    .map(|(turned, spin, _)| (BladeAngle::new(turned), spin)),
                 predicted: &predicted,
                 previous: &previous,
                 previous_acceleration: &accel_n,
@@ -636,7 +627,7 @@ impl<'a> Integrator<'a> {
         }
     }
 
-    /// Total rub force of every blade at time t (s) for relative
+    /// Total rub force of every blade at the end of step `s` for relative
     /// displacement d (m) and velocity ḋ (m/s), with its total derivative
     /// dF/dd = ∂F/∂d + a1 ∂F/∂ḋ (the Newmark ḋ(d)) in `d_force_d_disp`;
     /// each blade's evaluation is staged in the tracker.
@@ -644,19 +635,18 @@ impl<'a> Integrator<'a> {
         &self,
         rub: &Rub,
         tracker: &mut ContactTracker,
-        t: f64,
+        s: &Step,
         d: [f64; 2],
         dv: [f64; 2],
     ) -> BladeForce {
-        let profile = &self.speeds.inner;
-        let (turned, spin, _) = profile.state(t);
+        let (shaft, spin) = s.inner.expect("a rub's step has the spool's state");
+        let t = s.t;
         let a1 = self.scheme.c1;
         let mut total = BladeForce::default();
-        for blade in 0..rub.blades {
-            let angle = TAU * (blade + 1) as f64 / rub.blades as f64 + turned;
+        for (blade, offset) in self.blade_offsets.iter().enumerate() {
             let bf = rub.law.blade_force(
                 &rub.tip_gap(blade, t),
-                angle,
+                &shaft.turned(offset),
                 spin,
                 d,
                 dv,
@@ -674,20 +664,20 @@ impl<'a> Integrator<'a> {
         total
     }
 
-    /// An element's force (N) and its total derivative dF/dd (N/m) at time
-    /// t (s) for its total displacement d (m) and velocity ḋ (m/s).
+    /// An element's force (N) and its total derivative dF/dd (N/m) at the
+    /// end of step `s` for its total displacement d (m) and velocity ḋ (m/s).
     fn element_force(
         &self,
         law: Law,
         tracker: &mut Option<ContactTracker>,
-        t: f64,
+        s: &Step,
         d: [f64; 2],
         dv: [f64; 2],
     ) -> ([f64; 2], [[f64; 2]; 2]) {
         match law {
             Law::Rub(rub) => {
                 let tr = tracker.as_mut().expect("a rub has its contact tracker");
-                let f = self.contact_force(rub, tr, t, d, dv);
+                let f = self.contact_force(rub, tr, s, d, dv);
                 (f.force, f.d_force_d_disp)
             }
             Law::Mount(mount) => mount.force(d),
@@ -720,7 +710,7 @@ impl<'a> Integrator<'a> {
             (0..m)
                 .map(|k| {
                     let (disp, rate) = total(k, d[k]);
-                    self.element_force(self.elements[k].law, tracker, s.t, disp, rate)
+                    self.element_force(self.elements[k].law, tracker, s, disp, rate)
                 })
                 .collect::<Vec<_>>()
         };
@@ -778,6 +768,9 @@ type Solved = (Vec<[f64; 2]>, Vec<[f64; 2]>, usize);
 struct Step<'s> {
     /// Time at the end of the step (s).
     t: f64,
+    /// The inner spool's angle and speed (rad/s) then, with a rub:
+    /// evaluated once a step, not per Newton iteration.
+    inner: Option<(BladeAngle, f64)>,
     /// Each element's response predicted without the new forces (m).
     predicted: &'s [[f64; 2]],
     /// Each element's response at the previous step.

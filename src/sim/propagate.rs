@@ -82,13 +82,22 @@ impl Segment {
 /// ```
 pub fn segments(speeds: &SpoolSpeeds, grid: Grid, tolerance: [f64; 2]) -> Vec<Segment> {
     let spools = speeds.independent();
-    let at = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 1.0) * grid.dt);
-    let mid = |p: &SpeedProfile, k: usize| p.speed(grid.first_time + (k as f64 - 0.5) * grid.dt);
+    // Per spool, step k's start and middle speeds, k = 0, 1, … (the start
+    // of step k is the end of step k − 1).
+    let on = |offset: f64| -> Vec<_> {
+        let first = grid.first_time - offset * grid.dt;
+        (spools.iter())
+            .map(|p| p.states_on(first, grid.dt).map(|s| s.1))
+            .collect()
+    };
+    let (mut starts, mut mids) = (on(1.0), on(0.5));
+    let mut w: Vec<f64> = starts
+        .iter_mut()
+        .map(|s| s.next().expect("an endless grid"))
+        .collect();
     // Per spool: the lowest and highest speed so far and the sum of the
     // mid-step speeds.
-    let open = |k: usize| -> Vec<(f64, f64, f64)> {
-        spools.iter().map(|p| (at(p, k), at(p, k), 0.0)).collect()
-    };
+    let open = |w: &[f64]| -> Vec<(f64, f64, f64)> { w.iter().map(|&w| (w, w, 0.0)).collect() };
     let segment = |first: usize, end: usize, spans: &[(f64, f64, f64)]| {
         let mean = |s: usize| spans[s].2 / (end - first).max(1) as f64;
         let speed = mean(0);
@@ -102,17 +111,25 @@ pub fn segments(speeds: &SpoolSpeeds, grid: Grid, tolerance: [f64; 2]) -> Vec<Se
         }
     };
     let mut out = Vec::new();
-    let (mut first, mut spans) = (0, open(0));
+    let (mut first, mut spans) = (0, open(&w));
     for k in 0..grid.len {
-        let w: Vec<f64> = spools.iter().map(|p| at(p, k + 1)).collect();
+        let start = std::mem::take(&mut w);
+        w = starts
+            .iter_mut()
+            .map(|s| s.next().expect("an endless grid"))
+            .collect();
         let wide = (spans.iter().zip(&w).zip(tolerance))
             .any(|((&(lo, hi, _), &w), tol)| w.max(hi) - w.min(lo) > 2.0 * tol);
         if wide && k > first {
             out.push(segment(first, k, &spans));
-            (first, spans) = (k, open(k));
+            (first, spans) = (k, open(&start));
         }
-        for ((span, w), p) in spans.iter_mut().zip(w).zip(&spools) {
-            *span = (span.0.min(w), span.1.max(w), span.2 + mid(p, k));
+        for ((span, &w), mid) in spans.iter_mut().zip(&w).zip(&mut mids) {
+            *span = (
+                span.0.min(w),
+                span.1.max(w),
+                span.2 + mid.next().expect("an endless grid"),
+            );
         }
     }
     out.push(segment(first, grid.len, &spans));

@@ -66,6 +66,53 @@ pub struct Wave {
     pub phase: f64,
 }
 
+/// Steps between exact phasors in [`GridStates`]: the rounding of the
+/// rotations between them stays below 1e-13 of a wave.
+const GRID_ANCHOR: usize = 64;
+
+/// The states of a profile on a uniform time grid
+/// ([`SpeedProfile::states_on`]).
+#[derive(Debug, Clone)]
+pub struct GridStates<'a> {
+    profile: &'a SpeedProfile,
+    first: f64,
+    dt: f64,
+    k: usize,
+    /// Per drift wave: (sin, cos) of its phase ω t_k + φ.
+    phasors: Vec<(f64, f64)>,
+    /// Per drift wave: (sin, cos) of ω dt.
+    turns: Vec<(f64, f64)>,
+    /// Σ a/ω sin φ over the waves: the angle's value at t = 0 undone.
+    start_angle: f64,
+}
+
+impl Iterator for GridStates<'_> {
+    type Item = (f64, f64, f64);
+
+    fn next(&mut self) -> Option<(f64, f64, f64)> {
+        let t = self.first + self.k as f64 * self.dt;
+        let exact = self.k.is_multiple_of(GRID_ANCHOR);
+        self.k += 1;
+        let SpeedProfile::Drift { mean, waves } = self.profile else {
+            return Some(self.profile.state(t));
+        };
+        let (mut angle, mut speed, mut acceleration) = (t - self.start_angle, 1.0, 0.0);
+        for ((w, phasor), &(ts, tc)) in waves.iter().zip(&mut self.phasors).zip(&self.turns) {
+            *phasor = if exact {
+                (w.omega * t + w.phase).sin_cos()
+            } else {
+                let (s, c) = *phasor;
+                (s * tc + c * ts, c * tc - s * ts)
+            };
+            let (sin, cos) = *phasor;
+            angle += w.amplitude / w.omega * sin;
+            speed += w.amplitude * cos;
+            acceleration -= w.amplitude * w.omega * sin;
+        }
+        Some((mean * angle, mean * speed, mean * acceleration))
+    }
+}
+
 /// A checked speed profile of one spool.
 ///
 /// ```
@@ -302,6 +349,42 @@ impl SpeedProfile {
                 (mean * angle, mean * speed, mean * acceleration)
             }
             _ => (self.angle(t), self.speed(t), self.acceleration(t)),
+        }
+    }
+
+    /// (θ, Ω, Ω̇) as [`SpeedProfile::state`] at t_k = `first` + k `dt`
+    /// (s), k = 0, 1, …: for a drift each wave's phasor is turned by its
+    /// fixed rotation e^{iω dt} per step and taken exactly every
+    /// [`GRID_ANCHOR`] steps, a complex product per wave a step instead of
+    /// a sine and a cosine (within 1e-13 of `state`: rounding over at most
+    /// 64 products).
+    ///
+    /// ```
+    /// use rubsim::sim::speed::SpeedProfile;
+    /// let drift = SpeedProfile::drift(300.0, 0.01, 2.0, 7);
+    /// for (k, (theta, omega, alpha)) in drift.states_on(0.1, 1e-5).take(1000).enumerate() {
+    ///     let (a, w, b) = drift.state(0.1 + k as f64 * 1e-5);
+    ///     assert!((theta - a).abs() < 1e-12 && (omega - w).abs() < 1e-12 && (alpha - b).abs() < 1e-10);
+    /// }
+    /// ```
+    pub fn states_on(&self, first: f64, dt: f64) -> GridStates<'_> {
+        let (turns, start_angle) = match self {
+            SpeedProfile::Drift { waves, .. } => (
+                (waves.iter()).map(|w| (w.omega * dt).sin_cos()).collect(),
+                (waves.iter())
+                    .map(|w| w.amplitude / w.omega * w.phase.sin())
+                    .sum(),
+            ),
+            _ => (Vec::new(), 0.0),
+        };
+        GridStates {
+            profile: self,
+            first,
+            dt,
+            k: 0,
+            phasors: vec![(0.0, 0.0); turns.len()],
+            turns,
+            start_angle,
         }
     }
 
@@ -554,6 +637,27 @@ pub(crate) fn check_profile(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A recording's worth of rotations (3.2 s at the rub's 9.8 µs step):
+    /// the turned phasors stay on the closed form, anchors or not.
+    #[test]
+    fn grid_states_follow_the_closed_form_over_a_recording() {
+        let drift = SpeedProfile::drift(450.0, 0.005, 2.0, 11);
+        let (first, dt) = (-1.2, 9.765625e-6);
+        let mut worst = [0.0_f64; 3];
+        for (k, got) in drift.states_on(first, dt).take(330_000).enumerate() {
+            let want = drift.state(first + k as f64 * dt);
+            let errors = [got.0 - want.0, got.1 - want.1, got.2 - want.2];
+            for (w, e) in worst.iter_mut().zip(errors) {
+                *w = w.max(e.abs());
+            }
+        }
+        // Relative to the angle's size (≈ 1400 rad), the speed and the
+        // largest acceleration (mean · Σ a ω ≈ 64 rad/s²).
+        assert!(worst[0] < 1e-13 * 1400.0, "angle {worst:?}");
+        assert!(worst[1] < 1e-13 * 450.0, "speed {worst:?}");
+        assert!(worst[2] < 1e-13 * 64.0, "acceleration {worst:?}");
+    }
 
     /// θ by the trapezoidal rule at a fine step, against the closed form.
     fn check_angle(p: &SpeedProfile, from: f64, to: f64) {
