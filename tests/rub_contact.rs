@@ -151,35 +151,24 @@ fn derivatives_match(law: ContactLaw) {
     let (theta, spin, onset): (f64, f64, Option<f64>) = (0.7, 250.0, Some(5.0));
     let disp = [1.1e-3 * theta.cos() + 1e-5, 1.1e-3 * theta.sin()];
     let vel = [0.3, -0.2];
-    let base = law.blade_force(
-        &TipGap::fixed(&gap),
-        &BladeAngle::new(theta),
-        spin,
-        disp,
-        vel,
-        onset,
-    );
+    let force = |d: [f64; 2], v: [f64; 2]| {
+        law.blade_force(
+            &TipGap::fixed(&gap),
+            &BladeAngle::new(theta),
+            spin,
+            d,
+            v,
+            onset,
+        )
+    };
+    let base = force(disp, vel);
     for j in 0..2 {
         let h = 1e-9;
         let (mut dp, mut vp) = (disp, vel);
         dp[j] += h;
         vp[j] += 1e-6;
-        let fd = law.blade_force(
-            &TipGap::fixed(&gap),
-            &BladeAngle::new(theta),
-            spin,
-            dp,
-            vel,
-            onset,
-        );
-        let fv = law.blade_force(
-            &TipGap::fixed(&gap),
-            &BladeAngle::new(theta),
-            spin,
-            disp,
-            vp,
-            onset,
-        );
+        let fd = force(dp, vel);
+        let fv = force(disp, vp);
         for i in 0..2 {
             let num_d = (fd.force[i] - base.force[i]) / h;
             let num_v = (fv.force[i] - base.force[i]) / 1e-6;
