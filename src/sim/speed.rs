@@ -82,8 +82,8 @@ pub struct GridStates<'a> {
     phasors: Vec<(f64, f64)>,
     /// Per drift wave: (sin, cos) of ω dt.
     turns: Vec<(f64, f64)>,
-    /// Σ a/ω sin φ over the waves: the angle's value at t = 0 undone.
-    start_angle: f64,
+    /// Per drift wave: sin φ.
+    phase_sines: Vec<f64>,
 }
 
 impl Iterator for GridStates<'_> {
@@ -96,21 +96,39 @@ impl Iterator for GridStates<'_> {
         let SpeedProfile::Drift { mean, waves } = self.profile else {
             return Some(self.profile.state(t));
         };
-        let (mut angle, mut speed, mut acceleration) = (t - self.start_angle, 1.0, 0.0);
-        for ((w, phasor), &(ts, tc)) in waves.iter().zip(&mut self.phasors).zip(&self.turns) {
-            *phasor = if exact {
-                (w.omega * t + w.phase).sin_cos()
-            } else {
-                let (s, c) = *phasor;
-                (s * tc + c * ts, c * tc - s * ts)
-            };
-            let (sin, cos) = *phasor;
-            angle += w.amplitude / w.omega * sin;
-            speed += w.amplitude * cos;
-            acceleration -= w.amplitude * w.omega * sin;
-        }
-        Some((mean * angle, mean * speed, mean * acceleration))
+        let turned = (waves.iter().zip(&mut self.phasors).zip(&self.turns)).map(
+            |((w, phasor), &(ts, tc))| {
+                *phasor = if exact {
+                    (w.omega * t + w.phase).sin_cos()
+                } else {
+                    let (s, c) = *phasor;
+                    (s * tc + c * ts, c * tc - s * ts)
+                };
+                *phasor
+            },
+        );
+        let phase_sines = self.phase_sines.iter().copied();
+        Some(drift_state(*mean, t, waves, turned, phase_sines))
     }
+}
+
+/// A drift's (θ, Ω, Ω̇) at t (s) from each wave's (sin, cos) of ω t + φ
+/// and its sin φ: θ = Ω̄ (t + Σ a/ω (sin(ω t + φ) − sin φ)),
+/// Ω = Ω̄ (1 + Σ a cos(ω t + φ)), Ω̇ = −Ω̄ Σ a ω sin(ω t + φ).
+fn drift_state(
+    mean: f64,
+    t: f64,
+    waves: &[Wave],
+    phasors: impl Iterator<Item = (f64, f64)>,
+    phase_sines: impl Iterator<Item = f64>,
+) -> (f64, f64, f64) {
+    let (mut angle, mut speed, mut acceleration) = (t, 1.0, 0.0);
+    for ((w, (sin, cos)), sin_phase) in waves.iter().zip(phasors).zip(phase_sines) {
+        angle += w.amplitude / w.omega * (sin - sin_phase);
+        speed += w.amplitude * cos;
+        acceleration -= w.amplitude * w.omega * sin;
+    }
+    (mean * angle, mean * speed, mean * acceleration)
 }
 
 /// A checked speed profile of one spool.
@@ -339,14 +357,14 @@ impl SpeedProfile {
     pub fn state(&self, t: f64) -> (f64, f64, f64) {
         match self {
             SpeedProfile::Drift { mean, waves } => {
-                let (mut angle, mut speed, mut acceleration) = (t, 1.0, 0.0);
-                for w in waves {
-                    let (sin, cos) = (w.omega * t + w.phase).sin_cos();
-                    angle += w.amplitude / w.omega * (sin - w.phase.sin());
-                    speed += w.amplitude * cos;
-                    acceleration -= w.amplitude * w.omega * sin;
-                }
-                (mean * angle, mean * speed, mean * acceleration)
+                let phasors = waves.iter().map(|w| (w.omega * t + w.phase).sin_cos());
+                drift_state(
+                    *mean,
+                    t,
+                    waves,
+                    phasors,
+                    waves.iter().map(|w| w.phase.sin()),
+                )
             }
             _ => (self.angle(t), self.speed(t), self.acceleration(t)),
         }
@@ -368,14 +386,12 @@ impl SpeedProfile {
     /// }
     /// ```
     pub fn states_on(&self, first: f64, dt: f64) -> GridStates<'_> {
-        let (turns, start_angle) = match self {
+        let (turns, phase_sines) = match self {
             SpeedProfile::Drift { waves, .. } => (
                 (waves.iter()).map(|w| (w.omega * dt).sin_cos()).collect(),
-                (waves.iter())
-                    .map(|w| w.amplitude / w.omega * w.phase.sin())
-                    .sum(),
+                (waves.iter()).map(|w| w.phase.sin()).collect(),
             ),
-            _ => (Vec::new(), 0.0),
+            _ => (Vec::new(), Vec::new()),
         };
         GridStates {
             profile: self,
@@ -384,7 +400,7 @@ impl SpeedProfile {
             k: 0,
             phasors: vec![(0.0, 0.0); turns.len()],
             turns,
-            start_angle,
+            phase_sines,
         }
     }
 
