@@ -342,20 +342,53 @@ pub(crate) fn spectral_response(
         .iter()
         .map(|o| modes.observation_of(&o.row))
         .collect();
-    let lambda = modes.eigenvalues();
+    // Real and imaginary parts apart, so that the per-bin passes over the
+    // modes vectorise.
+    let split = |v: &[Complex<f64>]| -> [Vec<f64>; 2] {
+        [
+            v.iter().map(|c| c.re).collect(),
+            v.iter().map(|c| c.im).collect(),
+        ]
+    };
+    let participation: Vec<[Vec<f64>; 2]> = participation.iter().map(|p| split(p)).collect();
+    let observation: Vec<[Vec<f64>; 2]> = observation.iter().map(|o| split(o)).collect();
+    let [lambda_re, lambda_im] = split(modes.eigenvalues());
     let mut spectra_out = vec![vec![Complex::new(0.0, 0.0); spectra.bins.len()]; outputs.len()];
-    let mut g = vec![Complex::new(0.0, 0.0); lambda.len()];
+    let (mut g_re, mut g_im) = (vec![0.0; lambda_re.len()], vec![0.0; lambda_re.len()]);
     for (b, k) in spectra.bins.clone().enumerate() {
         let omega = std::f64::consts::TAU * spectra.frequency_hz(k);
-        g.fill(Complex::new(0.0, 0.0));
-        for (input, p) in spectra.inputs.iter().zip(&participation) {
+        g_re.fill(0.0);
+        g_im.fill(0.0);
+        for (input, [p_re, p_im]) in spectra.inputs.iter().zip(&participation) {
             let f = input.spectrum[b];
-            g.iter_mut().zip(p).for_each(|(g, p)| *g += p * f);
+            for (((gr, gi), pr), pi) in (g_re.iter_mut().zip(g_im.iter_mut())).zip(p_re).zip(p_im) {
+                *gr += pr * f.re - pi * f.im;
+                *gi += pr * f.im + pi * f.re;
+            }
         }
-        let iw = Complex::new(0.0, omega);
-        g.iter_mut().zip(lambda).for_each(|(g, l)| *g /= iw - l);
-        for ((o, obs), y) in outputs.iter().zip(&observation).zip(spectra_out.iter_mut()) {
-            let at: Complex<f64> = obs.iter().zip(&g).map(|(o, g)| o * g).sum();
+        // g / (iω − λ) = g (a − ic) / (a² + c²), a = −Re λ, c = ω − Im λ.
+        for (((gr, gi), lr), li) in (g_re.iter_mut().zip(g_im.iter_mut()))
+            .zip(&lambda_re)
+            .zip(&lambda_im)
+        {
+            let (a, c) = (-lr, omega - li);
+            let scale = 1.0 / (a * a + c * c);
+            (*gr, *gi) = ((*gr * a + *gi * c) * scale, (*gi * a - *gr * c) * scale);
+        }
+        for ((o, [c_re, c_im]), y) in outputs.iter().zip(&observation).zip(spectra_out.iter_mut()) {
+            let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+            let lanes =
+                (c_re.chunks(4).zip(c_im.chunks(4))).zip(g_re.chunks(4).zip(g_im.chunks(4)));
+            for ((cr, ci), (gr, gi)) in lanes {
+                for l in 0..cr.len() {
+                    re[l] += cr[l] * gr[l] - ci[l] * gi[l];
+                    im[l] += cr[l] * gi[l] + ci[l] * gr[l];
+                }
+            }
+            let at = Complex::new(
+                (re[0] + re[1]) + (re[2] + re[3]),
+                (im[0] + im[1]) + (im[2] + im[3]),
+            );
             y[b] = at * quantity_factor(o.quantity, omega);
         }
     }

@@ -9,7 +9,7 @@
 //! `modal::continuation`), and the state crosses from one set of modes to
 //! the next through the physical state z = [S q, q̇] (η' = V'⁻¹ V η). The
 //! free part of the response is kept per conjugate pair of modes
-//! ([`Free`]).
+//! ([`Lanes`]).
 //!
 //! Speed-locked forces (unbalance with its angular-acceleration term,
 //! tones, bows, static loads) are e^{iν(t − t_s)} S(t): ν the force's
@@ -153,12 +153,13 @@ pub(crate) struct LockedForce {
 }
 
 impl LockedForce {
-    /// a(t) e^{i(n1 θ1 + n2 θ2)} (1/s² for an unbalance, else 1), from
-    /// each spool's (θ, Ω, Ω̇) at t ([`SpeedProfile::state`]).
-    fn amplitude(&self, states: &[(f64, f64, f64); 2]) -> C {
+    /// a(t) e^{i(n1 θ1 + n2 θ2 − shift)} (1/s² for an unbalance, else 1),
+    /// from each spool's (θ, Ω, Ω̇) at t ([`SpeedProfile::state`]) and a
+    /// phase `shift` (rad) taken off in the same sine and cosine.
+    fn amplitude(&self, states: &SpoolStates, shift: f64) -> C {
         let [(a1, w1, d1), (a2, w2, d2)] = *states;
         let [n1, n2] = self.orders;
-        let phase = C::from_polar(1.0, n1 * a1 + n2 * a2);
+        let phase = C::from_polar(1.0, n1 * a1 + n2 * a2 - shift);
         if self.inertial {
             let w = n1 * w1 + n2 * w2;
             phase * C::new(w * w, -(n1 * d1 + n2 * d2))
@@ -172,6 +173,10 @@ impl LockedForce {
         self.orders[0] * w1 + self.orders[1] * w2
     }
 }
+
+/// Each spool's (θ, Ω, Ω̇) at one time (rad, rad/s, rad/s²); a locked outer
+/// spool's are not used (0).
+type SpoolStates = [(f64, f64, f64); 2];
 
 /// Every speed-locked force of `s`: the unbalances, the tones (and their
 /// sidebands), the loose mounts' static loads (order 0) and the bows. With
@@ -246,16 +251,18 @@ const MIXING_SQUARED_PER_TOLERANCE: f64 = 0.02;
 /// One segment's modes and per-force coefficients.
 struct Stage {
     modes: NearModes,
-    /// e^{λh} per kept mode of the free part ([`Free`]).
-    decay: Free,
-    /// Per force: its frequency ν at the segment's speed (rad/s), e^{iνh},
-    /// and per mode b/(iν − λ) and b/(iν − λ)² (b its participation): the
+    /// e^{λh} per kept mode of the free part ([`Lanes`]).
+    decay: Lanes,
+    /// Per force: its frequency ν at the segment's speed (rad/s) and per
+    /// mode b/(iν − λ) and b/(iν − λ)² (b its participation): the
     /// particular response to e^{iντ} (S + S' τ) is
     /// b e^{iντ} (S/(iν − λ) − S'/(iν − λ)²).
     kernels: Vec<Kernel>,
+    /// Per force, its turn in a step, e^{iνh}.
+    turns: Lanes,
     /// Per output: its observation per kept mode of the free part
     /// (acceleration: c V_vel λ).
-    observation: Vec<Free>,
+    observation: Vec<Lanes>,
     /// Per output, per force: Σ_k c_k b_k/(iν − λ_k) and Σ_k c_k b_k/(iν − λ_k)²,
     /// the output's particular response per unit amplitude and slope.
     transfer: Vec<Vec<(C, C)>>,
@@ -264,7 +271,6 @@ struct Stage {
 /// A speed-locked force's coefficients in one segment's modes.
 struct Kernel {
     nu: f64,
-    turn: C,
     first: Split,
     second: Split,
 }
@@ -329,23 +335,13 @@ impl Stage {
                     first.push(b * inverse);
                     second.push(b * inverse * inverse);
                 }
-                Kernel {
-                    nu,
-                    turn: C::from_polar(1.0, nu * h),
-                    first,
-                    second,
-                }
+                Kernel { nu, first, second }
             })
             .collect();
         let observation: Vec<Vec<C>> = outputs.iter().map(|o| o.observation(&modes)).collect();
         let sum = |c: &[C], x: &Split| c.iter().zip(x.iter()).map(|(c, x)| c * x).sum::<C>();
         let kept = |per_mode: &dyn Fn(usize) -> C| {
-            let mut free = Free::zeros(modes.pairs().len());
-            for (i, &(k, _)) in modes.pairs().iter().enumerate() {
-                let v = per_mode(k);
-                (free.re[i], free.im[i]) = (v.re, v.im);
-            }
-            free
+            Lanes::of(modes.pairs().iter().map(|&(k, _)| per_mode(k)))
         };
         let transfer = (observation.iter())
             .map(|c| {
@@ -355,6 +351,7 @@ impl Stage {
             })
             .collect();
         Stage {
+            turns: Lanes::of(kernels.iter().map(|k| C::from_polar(1.0, k.nu * h))),
             decay: kept(&|k| (lambda[k] * h).exp()),
             observation: (observation.iter()).map(|c| kept(&|k| c[k])).collect(),
             modes,
@@ -365,7 +362,7 @@ impl Stage {
 
     /// A modal vector over every mode (the free part ξ, or a part of it;
     /// mode k's entry `full(k)`) folded onto the kept modes, added to `free`.
-    fn add_folded(&self, free: &mut Free, full: impl Fn(usize) -> C) {
+    fn add_folded(&self, free: &mut Lanes, full: impl Fn(usize) -> C) {
         for (i, &(k, partner)) in self.modes.pairs().iter().enumerate() {
             let v = full(k) + partner.map_or(C::new(0.0, 0.0), |j| full(j).conj());
             free.re[i] += v.re;
@@ -374,8 +371,8 @@ impl Stage {
     }
 
     /// `full` folded onto the kept modes.
-    fn fold(&self, full: &[C]) -> Free {
-        let mut free = Free::zeros(self.modes.pairs().len());
+    fn fold(&self, full: &[C]) -> Lanes {
+        let mut free = Lanes::zeros(self.modes.pairs().len());
         self.add_folded(&mut free, |k| full[k]);
         free
     }
@@ -383,7 +380,7 @@ impl Stage {
     /// The modal state over every mode of the real physical state that the
     /// kept modes hold as `free`: conjugate-symmetric, ζ/2 on a pair's
     /// upper member and its conjugate on the other, Re ζ on a real mode.
-    fn unfold(&self, free: &Free) -> Vec<C> {
+    fn unfold(&self, free: &Lanes) -> Vec<C> {
         let mut full = vec![C::new(0.0, 0.0); self.modes.eigenvalues().len()];
         for (&(k, partner), (re, im)) in self.modes.pairs().iter().zip(free.re.iter().zip(&free.im))
         {
@@ -478,20 +475,23 @@ fn locked_response(
             )
         })
         .collect();
-    // c Φᵀ F̂: the direct part of an acceleration (q̈ = … + Φᵀ f).
-    let feedthrough: Vec<Vec<C>> = (outputs.iter())
+    // c Φᵀ F̂ per force of each acceleration output: its direct part
+    // (q̈ = … + Φᵀ f).
+    let direct: Vec<Option<Vec<C>>> = (outputs.iter())
         .map(|o| {
-            (forces.iter())
-                .map(|(re, im)| {
-                    let dot = |x: &[f64]| o.row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
-                    C::new(dot(re), dot(im))
-                })
-                .collect()
+            (o.quantity == Quantity::Acceleration).then(|| {
+                (forces.iter())
+                    .map(|(re, im)| {
+                        let dot = |x: &[f64]| o.row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+                        C::new(dot(re), dot(im))
+                    })
+                    .collect()
+            })
         })
         .collect();
     // Each spool's (θ, Ω, Ω̇) at t, the acceleration just before t when
     // `before` (at a kink); a locked outer spool's are not used (0).
-    let states = |t: f64, before: bool| -> [(f64, f64, f64); 2] {
+    let states = |t: f64, before: bool| -> SpoolStates {
         let mut out = [(0.0, 0.0, 0.0); 2];
         for (state, p) in out.iter_mut().zip(&spools) {
             *state = p.state(t);
@@ -501,10 +501,6 @@ fn locked_response(
         }
         out
     };
-    let amplitudes_of = |states: [(f64, f64, f64); 2]| -> Vec<C> {
-        locked.iter().map(|l| l.amplitude(&states)).collect()
-    };
-    let amplitudes = |t: f64| amplitudes_of(states(t, false));
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
@@ -566,23 +562,17 @@ fn locked_response(
         let regular = (k + knot_steps).min(segment_end(segment));
         kink.map_or(regular, |b| b.min(regular))
     };
-    // The forces' amplitudes at a knot's end: just before it at a kink.
-    let amplitudes_before = |k: usize| -> Vec<C> {
-        let t = read_time(k);
-        if is_kink(k) {
-            amplitudes_of(states(t, true))
-        } else {
-            amplitudes(t)
-        }
-    };
+    // The spools' states at step start `k`, and at a knot's end (just
+    // before it at a kink).
+    let states_at = |k: usize| states(read_time(k), false);
+    let states_before = |k: usize| states(read_time(k), is_kink(k));
     let mut knot_end = next_knot(0, 0);
     let mut knots = Knots::open(
         &stage,
         h,
-        start,
-        amplitudes(read_time(0)),
-        time(knot_end),
-        &amplitudes_before(knot_end),
+        (start, states_at(0)),
+        (time(knot_end), states_before(knot_end)),
+        (&locked, &direct),
     );
     let eta = match s.integration.initial_state {
         InitialState::Steady => steady_start(
@@ -594,13 +584,9 @@ fn locked_response(
         InitialState::Rest => vec![C::new(0.0, 0.0); stage.modes.eigenvalues().len()],
     };
     let mut free = stage.fold(&knots.free_part(&stage, eta));
-    // Per output: the free part, the forced (particular) part and the
-    // direct part of an acceleration, this step.
-    let (mut sums, mut forced, mut direct) = (
-        vec![0.0; outputs.len()],
-        vec![0.0; outputs.len()],
-        vec![0.0; outputs.len()],
-    );
+    // Per output: the free part and the forced part (the particular
+    // response and an acceleration's direct part), this step.
+    let (mut sums, mut forced) = (vec![0.0; outputs.len()], vec![0.0; outputs.len()]);
     let mut segment = 0;
     for k in 0..grid.len {
         let t_start = time(k);
@@ -611,19 +597,20 @@ fn locked_response(
             let eta = stage.carry(&next, &eta);
             stage = next;
             knot_end = next_knot(k, segment);
-            let (g, end) = (amplitudes(read_time(k)), amplitudes_before(knot_end));
-            knots = Knots::open(&stage, h, t_start, g, time(knot_end), &end);
+            let (from, until) = (states_at(k), states_before(knot_end));
+            knots = Knots::open(
+                &stage,
+                h,
+                (t_start, from),
+                (time(knot_end), until),
+                (&locked, &direct),
+            );
             free = stage.fold(&knots.free_part(&stage, eta));
         } else if k == knot_end {
-            let restart = is_kink(k).then(|| amplitudes(read_time(k)));
+            let restart = is_kink(k).then(|| states_at(k));
             knot_end = next_knot(k, segment);
-            let end = amplitudes_before(knot_end);
-            knots.next(
-                &stage,
-                &mut free,
-                (t_start, restart),
-                (time(knot_end), &end),
-            );
+            let end = states_before(knot_end);
+            knots.next(&stage, &mut free, (t_start, restart), (time(knot_end), end));
         }
         knots.step(&stage);
         free.step(&stage.decay, &stage.observation, &mut sums);
@@ -631,31 +618,20 @@ fn locked_response(
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
         // continuous there, only the direct part of an acceleration jumps.
-        let after_kink = is_kink(k + 1).then(|| amplitudes(read_time(k + 1)));
-        let force_now = after_kink.as_deref().unwrap_or(&knots.value);
-        let (value, slope) = (&knots.value, &knots.slope);
-        // Only the outputs recording by now, and the direct part only of
-        // the accelerations.
-        let live = |o: usize| k >= outputs[o].from;
-        sum_over_forces(&stage.transfer, &mut forced, live, |&(p, q), f| {
-            (p * value[f] - q * slope[f]).re
-        });
-        let accelerating = |o: usize| live(o) && outputs[o].quantity == Quantity::Acceleration;
-        sum_over_forces(&feedthrough, &mut direct, accelerating, |d, f| {
-            (d * force_now[f]).re
-        });
-        for ((((o, free), out), forced), direct) in (outputs.iter().zip(&sums))
+        knots.forced_outputs(&mut forced);
+        if is_kink(k + 1) {
+            let (after, now) = (knots.forces(&states_at(k + 1)), knots.value());
+            for (forced, d) in forced.iter_mut().zip(&direct) {
+                for ((d, a), v) in d.iter().flatten().zip(&after).zip(&now) {
+                    *forced += (d * (a - v)).re;
+                }
+            }
+        }
+        for ((o, (free, forced)), out) in (outputs.iter().zip(sums.iter().zip(&forced)))
             .zip(series.iter_mut())
-            .zip(&forced)
-            .zip(&direct)
+            .filter(|(o, _)| k >= o.0.from)
         {
-            if k < o.from {
-                continue;
-            }
-            let mut y = free + forced;
-            if o.quantity == Quantity::Acceleration {
-                y += direct;
-            }
+            let y = free + forced;
             if !y.is_finite() {
                 return Err(SimError::BlowUp {
                     scenario: s.name.clone(),
@@ -683,49 +659,63 @@ fn steady_start(
     stage_at: &impl Fn([f64; 2]) -> Result<Stage, SimError>,
 ) -> Result<Vec<C>, SimError> {
     if spin == speed {
-        return Ok(stage.particular(&knots.value, &knots.slope));
+        return Ok(stage.particular(&knots.value(), &knots.slope()));
     }
     let at_start = stage_at(spin)?;
     // The same forces written about the start speed's frequencies: the
     // value unchanged at the start (the phase origin), the slope
     // S' + i(ν_s − ν₀) S.
-    let slope: Vec<C> = (knots.slope.iter().zip(&knots.value))
+    let value = knots.value();
+    let slope: Vec<C> = (knots.slope().iter().zip(&value))
         .zip(stage.kernels.iter().zip(&at_start.kernels))
         .map(|((d, v), (seg, start))| d + C::new(0.0, seg.nu - start.nu) * v)
         .collect();
-    let eta = at_start.particular(&knots.value, &slope);
+    let eta = at_start.particular(&value, &slope);
     Ok(at_start.carry(stage, &eta))
 }
 
-/// The free part ξ of the modal state kept per conjugate pair
+/// A complex vector with its real and imaginary parts held apart and
+/// padded to whole groups of [`LANES`], so that a step over it vectorises.
+/// It holds the free part ξ of the modal state kept per conjugate pair
 /// (`NearModes::pairs`): ζ_k = ξ_k + conj(ξ_k̄) for a pair's upper member
 /// k, ξ_k for a real mode. A real output Re Σ_k c_k ξ_k is Σ Re(c_k ζ_k)
 /// over the kept modes (c_k̄ = conj c_k) and ζ_k decays as e^{λ_k t}, so a
-/// step touches half the modes; real and imaginary parts are held apart so
-/// it vectorises. (Also the per-mode factors of a step, e^{λh}, and an
-/// output's observation.)
-struct Free {
+/// step touches half the modes. It also holds the per-mode factors of a
+/// step (e^{λh}) and an output's observation, and per force its phasor
+/// e^{iν(t − origin)}, its turn per step and an output's coefficients
+/// ([`Knots`]).
+struct Lanes {
     re: Vec<f64>,
     im: Vec<f64>,
 }
 
-impl Free {
-    /// Zeros over `kept` modes, padded to whole groups of [`LANES`] (the
-    /// padding's decay and observation are 0, so it stays 0).
-    fn zeros(kept: usize) -> Free {
-        let n = kept.div_ceil(LANES) * LANES;
-        Free {
+impl Lanes {
+    /// Zeros over `n` entries, padded to whole groups of [`LANES`] (the
+    /// padding's factors and coefficients are 0, so it stays 0).
+    fn zeros(n: usize) -> Lanes {
+        let n = n.div_ceil(LANES) * LANES;
+        Lanes {
             re: vec![0.0; n],
             im: vec![0.0; n],
         }
     }
 
-    /// One step: ζ ← e^{λh} ζ (`by`), then each observation's Σ Re(c_k ζ_k)
-    /// into `sums` (one per observation), [`LANES`] kept modes at a time so
-    /// it vectorises: a pass that decays ζ, then one per observation with
-    /// its partial sums in registers (in a fixed order: the same bytes on
-    /// every machine and thread count).
-    fn step(&mut self, by: &Free, observations: &[Free], sums: &mut [f64]) {
+    /// `values`, padded.
+    fn of(values: impl ExactSizeIterator<Item = C>) -> Lanes {
+        let mut lanes = Lanes::zeros(values.len());
+        for (i, v) in values.enumerate() {
+            (lanes.re[i], lanes.im[i]) = (v.re, v.im);
+        }
+        lanes
+    }
+
+    /// Entry `i`.
+    fn at(&self, i: usize) -> C {
+        C::new(self.re[i], self.im[i])
+    }
+
+    /// ζ ← `by` ζ, entry by entry (`Complex`'s product).
+    fn turn(&mut self, by: &Lanes) {
         let groups = (self
             .re
             .chunks_exact_mut(LANES)
@@ -738,27 +728,52 @@ impl Free {
                 zr[l] = re;
             }
         }
-        for (sum, c) in sums.iter_mut().zip(observations) {
-            let mut lane = [0.0; LANES];
-            let groups = (self.re.chunks_exact(LANES).zip(self.im.chunks_exact(LANES)))
-                .zip(c.re.chunks_exact(LANES).zip(c.im.chunks_exact(LANES)));
-            for ((re, im), (cr, ci)) in groups {
-                for l in 0..LANES {
-                    lane[l] += cr[l] * re[l] - ci[l] * im[l];
+    }
+
+    /// Σ Re((x + τ y)_k ζ_k), [`LANES`] entries at a time with the partial
+    /// sums in registers, in a fixed order (the same bytes on every
+    /// machine and thread count); `y` = `None` for y = 0.
+    fn observe(&self, x: &Lanes, y: Option<(&Lanes, f64)>) -> f64 {
+        let mut lane = [0.0; LANES];
+        let z = self.re.chunks_exact(LANES).zip(self.im.chunks_exact(LANES));
+        let x = x.re.chunks_exact(LANES).zip(x.im.chunks_exact(LANES));
+        match y {
+            None => {
+                for ((re, im), (cr, ci)) in z.zip(x) {
+                    for l in 0..LANES {
+                        lane[l] += cr[l] * re[l] - ci[l] * im[l];
+                    }
                 }
             }
-            *sum = (lane[0] + lane[1]) + (lane[2] + lane[3]);
+            Some((y, tau)) => {
+                let y = y.re.chunks_exact(LANES).zip(y.im.chunks_exact(LANES));
+                for (((re, im), (xr, xi)), (yr, yi)) in z.zip(x).zip(y) {
+                    for l in 0..LANES {
+                        lane[l] += (xr[l] + tau * yr[l]) * re[l] - (xi[l] + tau * yi[l]) * im[l];
+                    }
+                }
+            }
+        }
+        (lane[0] + lane[1]) + (lane[2] + lane[3])
+    }
+
+    /// One step of the free part: ζ ← e^{λh} ζ (`by`), then each
+    /// observation's Σ Re(c_k ζ_k) into `sums` (one per observation).
+    fn step(&mut self, by: &Lanes, observations: &[Lanes], sums: &mut [f64]) {
+        self.turn(by);
+        for (sum, c) in sums.iter_mut().zip(observations) {
+            *sum = self.observe(c, None);
         }
     }
 }
 
-/// Kept modes handled at once by [`Free::step`].
+/// Entries handled at once by [`Lanes`].
 const LANES: usize = 4;
 
 /// The speed-locked forces between two knots of a segment started at
 /// `origin` (s): force f is e^{iν(t − origin)} (S + S' (t − T)) from knot
 /// T to the next, S continuous across knots.
-struct Knots {
+struct Knots<'a> {
     origin: f64,
     /// The knot's time T and the next's (s).
     from: f64,
@@ -770,19 +785,32 @@ struct Knots {
     start: Vec<C>,
     end: Vec<C>,
     rate: Vec<C>,
-    /// Per force at the current time t: e^{iν(t − origin)}, the force's
-    /// value e^{iν(t − origin)} (S + S' (t − T)) and its slope
-    /// e^{iν(t − origin)} S' (1/s).
-    turn: Vec<C>,
-    value: Vec<C>,
-    slope: Vec<C>,
+    /// Per force at the current time t: e^{iν(t − origin)}.
+    turn: Lanes,
+    /// The forces.
+    locked: &'a [LockedForce],
+    /// Per output, Some(c Φᵀ F̂ per force) for an acceleration: its direct
+    /// part (q̈ = … + Φᵀ f).
+    direct: &'a [Option<Vec<C>>],
+    /// Per output, its forced part's coefficients X, Y over the forces
+    /// between this knot and the next: y = Re Σ_f e^{iν_f(t − origin)}
+    /// (X_f + Y_f τ), τ = t − T, the particular response to S + S'τ
+    /// (`Stage::transfer`) plus an acceleration's direct part.
+    forced: Vec<(Lanes, Lanes)>,
 }
 
-impl Knots {
-    /// A segment's first knot at `from` (its start, s) with the forces'
-    /// amplitudes g there, the next at `until` with g there (`end`).
-    fn open(stage: &Stage, h: f64, from: f64, start: Vec<C>, until: f64, end: &[C]) -> Knots {
-        let n = start.len();
+impl<'a> Knots<'a> {
+    /// A segment's first knot at `from` (its start, s) with the spools'
+    /// states there, the next at `until` with theirs (`end`); the forces
+    /// `locked` and the outputs' direct parts `direct`.
+    fn open(
+        stage: &Stage,
+        h: f64,
+        (from, start): (f64, SpoolStates),
+        (until, end): (f64, SpoolStates),
+        (locked, direct): (&'a [LockedForce], &'a [Option<Vec<C>>]),
+    ) -> Knots<'a> {
+        let n = locked.len();
         let mut knots = Knots {
             origin: from,
             from,
@@ -791,27 +819,57 @@ impl Knots {
             steps: 0,
             end: Vec::new(),
             rate: Vec::new(),
-            turn: vec![C::new(1.0, 0.0); n],
-            value: start.clone(),
-            slope: Vec::new(),
-            start,
+            turn: Lanes::of(std::iter::repeat_n(C::new(1.0, 0.0), n)),
+            start: Vec::new(),
+            locked,
+            direct,
+            forced: Vec::new(),
         };
-        knots.aim(stage, end);
+        knots.start = knots.slow(stage, &start, from);
+        knots.aim(stage, &end);
         knots
     }
 
-    /// S = g e^{−iν(t − origin)} at `t` (s) from the forces' amplitudes g there.
-    fn slow(&self, stage: &Stage, g: &[C], t: f64) -> Vec<C> {
-        (g.iter().zip(&stage.kernels))
-            .map(|(g, k)| g * C::from_polar(1.0, -k.nu * (t - self.origin)))
+    /// Time since the knot (s).
+    fn tau(&self) -> f64 {
+        self.steps as f64 * self.h
+    }
+
+    /// Per force, its value now, e^{iν(t − origin)} (S + S' τ).
+    fn value(&self) -> Vec<C> {
+        let tau = self.tau();
+        (self.start.iter().zip(&self.rate).enumerate())
+            .map(|(f, (s, r))| self.turn.at(f) * (s + r * tau))
             .collect()
     }
 
-    /// S at the next knot from the amplitudes g there, S' towards it and
-    /// the slope now.
-    fn aim(&mut self, stage: &Stage, g: &[C]) {
+    /// Per force, its slope now, e^{iν(t − origin)} S' (1/s).
+    fn slope(&self) -> Vec<C> {
+        (self.rate.iter().enumerate())
+            .map(|(f, r)| self.turn.at(f) * r)
+            .collect()
+    }
+
+    /// Per force, its value g = a e^{i(n1 θ1 + n2 θ2)} at the spools'
+    /// `states`.
+    fn forces(&self, states: &SpoolStates) -> Vec<C> {
+        (self.locked.iter())
+            .map(|l| l.amplitude(states, 0.0))
+            .collect()
+    }
+
+    /// S = g e^{−iν(t − origin)} at `t` (s) from the spools' states there.
+    fn slow(&self, stage: &Stage, states: &SpoolStates, t: f64) -> Vec<C> {
+        (self.locked.iter().zip(&stage.kernels))
+            .map(|(l, k)| l.amplitude(states, k.nu * (t - self.origin)))
+            .collect()
+    }
+
+    /// S at the next knot from the spools' states there, S' towards it and
+    /// the outputs' coefficients up to it.
+    fn aim(&mut self, stage: &Stage, states: &SpoolStates) {
         let span = self.until - self.from;
-        self.end = self.slow(stage, g, self.until);
+        self.end = self.slow(stage, states, self.until);
         self.rate = (self.end.iter().zip(&self.start))
             .map(|(e, s)| {
                 if span > 0.0 {
@@ -821,46 +879,56 @@ impl Knots {
                 }
             })
             .collect();
-        self.slope = (self.turn.iter().zip(&self.rate))
-            .map(|(t, r)| t * r)
-            .collect();
+        // Re(P value − Q slope) + Re(d value), value = e (S + S'τ) and
+        // slope = e S': Re e ((P S − Q S' + d S) + (P S' + d S') τ).
+        let lanes = || Lanes::zeros(self.start.len());
+        self.forced
+            .resize_with(stage.transfer.len(), || (lanes(), lanes()));
+        for ((x, y), (transfer, direct)) in
+            (self.forced.iter_mut()).zip(stage.transfer.iter().zip(self.direct))
+        {
+            for (f, ((p, q), (s, r))) in
+                (transfer.iter().zip(self.start.iter().zip(&self.rate))).enumerate()
+            {
+                let d = direct.as_ref().map_or(C::new(0.0, 0.0), |d| d[f]);
+                let (xf, yf) = (p * s - q * r + d * s, p * r + d * r);
+                (x.re[f], x.im[f], y.re[f], y.im[f]) = (xf.re, xf.im, yf.re, yf.im);
+            }
+        }
     }
 
     /// Moves to the next knot at `from` (= the previous `until`, s), the
-    /// one after at `until` with the amplitudes g there (`end`): the phases
-    /// re-anchored exactly; S continuous unless `restart` gives the
-    /// amplitudes after a kink (where the angular-acceleration force
-    /// jumps). The particular response's jumps, b e^{iν(t − origin)}
+    /// one after at `until` with the spools' states there (`end`): the
+    /// phases re-anchored exactly; S continuous unless `restart` gives the
+    /// states after a kink (where the angular-acceleration force jumps). The particular response's jumps, b e^{iν(t − origin)}
     /// (−ΔS/(iν − λ) + ΔS'/(iν − λ)²), go into the free part ξ.
     fn next(
         &mut self,
         stage: &Stage,
-        free: &mut Free,
-        (from, restart): (f64, Option<Vec<C>>),
-        (until, end): (f64, &[C]),
+        free: &mut Lanes,
+        (from, restart): (f64, Option<SpoolStates>),
+        (until, end): (f64, SpoolStates),
     ) {
         (self.from, self.until, self.steps) = (from, until, 0);
         let before = std::mem::take(&mut self.end);
         self.start = match restart {
-            Some(g) => self.slow(stage, &g, from),
+            Some(states) => self.slow(stage, &states, from),
             None => before.clone(),
         };
-        for ((turn, value), (k, start)) in (self.turn.iter_mut())
-            .zip(self.value.iter_mut())
-            .zip(stage.kernels.iter().zip(&self.start))
-        {
-            *turn = C::from_polar(1.0, k.nu * (from - self.origin));
-            *value = *turn * start;
+        for (f, k) in stage.kernels.iter().enumerate() {
+            let turn = C::from_polar(1.0, k.nu * (from - self.origin));
+            (self.turn.re[f], self.turn.im[f]) = (turn.re, turn.im);
         }
         let old = std::mem::take(&mut self.rate);
-        self.aim(stage, end);
+        self.aim(stage, &end);
         let mut jump = Split::zeros(stage.modes.eigenvalues().len());
-        for ((((k, new), old), turn), (before, start)) in (stage.kernels.iter())
+        for (f, (((k, new), old), (before, start))) in (stage.kernels.iter())
             .zip(&self.rate)
             .zip(&old)
-            .zip(&self.turn)
             .zip(before.iter().zip(&self.start))
+            .enumerate()
         {
+            let turn = self.turn.at(f);
             let (step, bend) = (turn * (before - start), turn * (new - old));
             if step != C::new(0.0, 0.0) {
                 jump.add_scaled(&k.first, step);
@@ -875,53 +943,30 @@ impl Knots {
     /// Advances the forces by one step.
     fn step(&mut self, stage: &Stage) {
         self.steps += 1;
-        let tau = self.steps as f64 * self.h;
-        for (((k, turn), (value, slope)), (start, rate)) in (stage.kernels.iter())
-            .zip(self.turn.iter_mut())
-            .zip(self.value.iter_mut().zip(self.slope.iter_mut()))
-            .zip(self.start.iter().zip(&self.rate))
-        {
-            *turn *= k.turn;
-            *value = *turn * (start + rate * tau);
-            *slope = *turn * rate;
+        self.turn.turn(&stage.turns);
+    }
+
+    /// Each output's forced part now into `sums`.
+    fn forced_outputs(&self, sums: &mut [f64]) {
+        let tau = self.tau();
+        for (sum, (x, y)) in sums.iter_mut().zip(&self.forced) {
+            *sum = self.turn.observe(x, Some((y, tau)));
         }
     }
 
     /// ξ = η − the particular state now.
     fn free_part(&self, stage: &Stage, eta: Vec<C>) -> Vec<C> {
-        let p = stage.particular(&self.value, &self.slope);
+        let p = stage.particular(&self.value(), &self.slope());
         eta.into_iter().zip(p).map(|(e, p)| e - p).collect()
     }
 
     /// The modal state (over every mode, conjugate-symmetric) of the real
     /// physical state now: the free part plus the particular one.
-    fn total(&self, stage: &Stage, free: &Free) -> Vec<C> {
-        let mut total = stage.fold(&stage.particular(&self.value, &self.slope));
+    fn total(&self, stage: &Stage, free: &Lanes) -> Vec<C> {
+        let mut total = stage.fold(&stage.particular(&self.value(), &self.slope()));
         (total.re.iter_mut().zip(&free.re)).for_each(|(t, f)| *t += f);
         (total.im.iter_mut().zip(&free.im)).for_each(|(t, f)| *t += f);
         stage.unfold(&total)
-    }
-}
-
-/// Σ_f term(row[f], f) over the forces f into `sums`, one per row (an
-/// output's per-force coefficients) that is `wanted` (by index; the others
-/// are left at −0.0): the forces outermost, so the rows' sums run side by
-/// side instead of one long chain after another. Each still adds in force
-/// order from −0.0, as `Iterator::sum` does.
-fn sum_over_forces<T>(
-    rows: &[Vec<T>],
-    sums: &mut [f64],
-    wanted: impl Fn(usize) -> bool,
-    term: impl Fn(&T, usize) -> f64,
-) {
-    sums.fill(-0.0);
-    let forces = rows.first().map_or(0, Vec::len);
-    for f in 0..forces {
-        for (o, (sum, row)) in sums.iter_mut().zip(rows).enumerate() {
-            if wanted(o) {
-                *sum += term(&row[f], f);
-            }
-        }
     }
 }
 
