@@ -9,6 +9,7 @@ pub mod dataset;
 mod dot;
 pub mod fe;
 pub mod features;
+pub(crate) mod fft;
 pub mod input;
 pub mod limits;
 pub mod modal;

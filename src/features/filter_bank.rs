@@ -10,8 +10,8 @@ use std::ops::Range;
 use rustfft::num_complex::Complex;
 
 use super::error::{Result, check_positive, check_signal};
-use super::fft::{inverse_in_place, real_spectrum};
 use super::spectrum::{FrequencyBand, bin_range, sides};
+use crate::fft::{inverse_in_place, real_spectrum};
 
 /// The FFT of a mean-removed record, ready to be cut into bands.
 #[derive(Debug, Clone)]

@@ -45,8 +45,6 @@ pub mod waterfall;
 pub mod welch;
 pub mod window;
 
-mod fft;
-
 pub use error::{FeatureError, Result};
 pub use extract::{Context, Settings, extract, extract_frames};
 pub use feature_set::{Feature, FeatureSet};

@@ -7,8 +7,8 @@
 use std::ops::Range;
 
 use super::error::{FeatureError, Result, check_positive, check_signal};
-use super::fft::real_spectrum;
 use super::window::Window;
+use crate::fft::real_spectrum;
 
 /// A closed frequency interval [low, high] in Hz, checked against a sample rate.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -5,10 +5,10 @@
 //! 1/√(segments) (a little more with overlap: 50 % Hann gives ≈ 1.03/√K).
 
 use super::error::{Result, check_positive, check_signal};
-use super::fft::real_forward;
 use super::framing::Framing;
 use super::spectrum::{FrequencyBand, bin_range, sides};
 use super::window::Window;
+use crate::fft::real_forward;
 
 /// Segment framing and window of a Welch estimate.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,7 +11,6 @@ use std::f64::consts::TAU;
 
 use rand::{RngExt, rngs::StdRng};
 use rand_distr::StandardNormal;
-use realfft::RealFftPlanner;
 use rustfft::num_complex::Complex;
 
 use super::STANDARD_GRAVITY_M_S2;
@@ -88,7 +87,7 @@ fn add_pink(
     rng: &mut StdRng,
 ) {
     let n = signal_v.len();
-    let plan = RealFftPlanner::<f64>::new().plan_fft_inverse(n);
+    let plan = crate::fft::real_inverse(n);
     let mut spectrum = plan.make_input_vec();
     let resolution_hz = sample_rate_hz / n as f64;
     let last = spectrum.len() - 1;

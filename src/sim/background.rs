@@ -18,7 +18,6 @@ use nalgebra::Complex;
 use rand::SeedableRng;
 use rand::rngs::StdRng;
 use rand_distr::{Distribution, StandardNormal};
-use realfft::RealFftPlanner;
 
 use super::excitation::Background;
 use crate::model::DOF_PER_NODE;
@@ -105,7 +104,7 @@ impl ForceSpectra {
     /// within the bins (the rest is dropped: above them it would not reach
     /// the recording).
     pub fn add_series(&mut self, dof: usize, series: &[f64]) {
-        let plan = RealFftPlanner::<f64>::new().plan_fft_forward(self.len);
+        let plan = crate::fft::real_forward(self.len);
         let mut input = plan.make_input_vec();
         input[..series.len().min(self.len)].copy_from_slice(&series[..series.len().min(self.len)]);
         let mut full = plan.make_output_vec();
@@ -125,16 +124,40 @@ impl ForceSpectra {
     /// The time series (N) of a spectrum over the bins (e.g. an input's, or
     /// a response's), on the L-sample grid.
     pub fn series(&self, spectrum: &[Complex<f64>]) -> Vec<f64> {
-        let plan = RealFftPlanner::<f64>::new().plan_fft_inverse(self.len);
-        let mut full = plan.make_input_vec();
+        self.series_in(spectrum, &mut InverseBuffers::default())
+            .to_vec()
+    }
+
+    /// [`ForceSpectra::series`] in `buffers`, kept across the series of a
+    /// run: a run's several outputs then touch their long buffers once
+    /// (fresh pages cost as much as the transform).
+    pub fn series_in<'b>(
+        &self,
+        spectrum: &[Complex<f64>],
+        buffers: &'b mut InverseBuffers,
+    ) -> &'b [f64] {
+        let plan = crate::fft::real_inverse(self.len);
+        let zero = Complex::new(0.0, 0.0);
+        let InverseBuffers { full, out, scratch } = buffers;
+        full.clear();
+        full.resize(self.len / 2 + 1, zero);
         full[self.bins.clone()].copy_from_slice(spectrum);
-        let mut out = plan.make_output_vec();
-        plan.process(&mut full, &mut out)
+        out.resize(self.len, 0.0);
+        scratch.resize(plan.get_scratch_len(), zero);
+        plan.process_with_scratch(full, out, scratch)
             .expect("buffers are sized by the plan; DC and Nyquist bins are zero");
         let scale = 1.0 / self.len as f64;
         out.iter_mut().for_each(|x| *x *= scale);
         out
     }
+}
+
+/// The buffers of an inverse transform on the L-sample grid.
+#[derive(Debug, Default)]
+pub struct InverseBuffers {
+    full: Vec<Complex<f64>>,
+    out: Vec<f64>,
+    scratch: Vec<Complex<f64>>,
 }
 
 /// The bins of a source's band, excluding DC and Nyquist (kept zero so the

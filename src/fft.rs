@@ -7,7 +7,7 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use realfft::{RealFftPlanner, RealToComplex};
+use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 
@@ -31,6 +31,11 @@ fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [Complex<f64>]) -> R) -> R {
 /// The cached real-to-complex forward plan for `len` samples.
 pub(crate) fn real_forward(len: usize) -> Arc<dyn RealToComplex<f64>> {
     REAL.with(|p| p.borrow_mut().plan_fft_forward(len))
+}
+
+/// The cached complex-to-real inverse plan for `len` samples.
+pub(crate) fn real_inverse(len: usize) -> Arc<dyn ComplexToReal<f64>> {
+    REAL.with(|p| p.borrow_mut().plan_fft_inverse(len))
 }
 
 /// Inverse FFT (unnormalised) of `buffer`, in place.
