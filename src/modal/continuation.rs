@@ -15,23 +15,19 @@
 
 use std::sync::Arc;
 
-use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
-use faer::{Accum, Mat, MatMut, MatRef, Par, c64};
+use faer::{Mat, c64};
 
 use super::{ComplexModes, ReducedSystem, StateSpaceError};
-
-/// 1 + 0i.
-const ONE: c64 = c64 { re: 1.0, im: 0.0 };
 
 /// What [`Output`](crate::sim::linear::Output)s and the propagator read of
 /// a set of complex modes, decomposed or continued.
 pub trait Modes {
     /// λ_k (rad/s).
     fn eigenvalues(&self) -> &[c64];
-    /// The participations of complex modal force vectors f_re + i f_im, one
-    /// per column of `modal_forces` (r × forces, N/kg): modes × forces.
-    fn participations_of_phasors(&self, modal_forces: MatRef<'_, c64>) -> Mat<c64>;
+    /// The participation of a complex modal force vector f_re + i f_im
+    /// (r values each, N/kg).
+    fn participation_of_phasor(&self, re: &[f64], im: &[f64]) -> Vec<c64>;
     /// A modal output row's share of each mode's displacement.
     fn observation_of(&self, modal_row: &[f64]) -> Vec<c64>;
     /// A modal output row's share of each mode's velocity.
@@ -42,8 +38,11 @@ impl Modes for ComplexModes {
     fn eigenvalues(&self) -> &[c64] {
         ComplexModes::eigenvalues(self)
     }
-    fn participations_of_phasors(&self, modal_forces: MatRef<'_, c64>) -> Mat<c64> {
-        self.participations_of(modal_forces)
+    fn participation_of_phasor(&self, re: &[f64], im: &[f64]) -> Vec<c64> {
+        let (pr, pi) = (self.participation_of(re), self.participation_of(im));
+        (pr.iter().zip(pi))
+            .map(|(r, i)| r + c64::new(0.0, 1.0) * i)
+            .collect()
     }
     fn observation_of(&self, modal_row: &[f64]) -> Vec<c64> {
         ComplexModes::observation_of(self, modal_row)
@@ -251,30 +250,20 @@ impl NearModes {
         y
     }
 
-    /// P as a matrix.
-    fn p(&self) -> MatRef<'_, c64> {
-        let n = self.eigenvalues.len();
-        MatRef::from_column_major_slice(&self.mixing, n, n)
-    }
-
-    /// P x (one product: the modes are continued hundreds of times a run).
+    /// P x.
     fn mix(&self, x: &[c64]) -> Vec<c64> {
-        let n = x.len();
-        let mut y = vec![c64::new(0.0, 0.0); n];
-        let out = MatMut::from_column_major_slice_mut(&mut y, n, 1);
-        let column = MatRef::from_column_major_slice(x, n, 1);
-        matmul(out, Accum::Replace, self.p(), column, ONE, Par::Seq);
+        let mut y = vec![c64::new(0.0, 0.0); x.len()];
+        for (column, x) in self.mixing.chunks_exact(x.len()).zip(x) {
+            y.iter_mut().zip(column).for_each(|(y, p)| *y += p * x);
+        }
         y
     }
 
     /// x (I + P): a row vector over the anchor's modes into these.
     fn row_widen(&self, x: &[c64]) -> Vec<c64> {
-        let mut y = x.to_vec();
-        let n = x.len();
-        let out = MatMut::from_column_major_slice_mut(&mut y, n, 1);
-        let column = MatRef::from_column_major_slice(x, n, 1);
-        matmul(out, Accum::Add, self.p().transpose(), column, ONE, Par::Seq);
-        y
+        (self.mixing.chunks_exact(x.len()).zip(x))
+            .map(|(column, own)| own + column.iter().zip(x).map(|(p, x)| x * p).sum::<c64>())
+            .collect()
     }
 
     /// The modal state η in these modes of the state the anchor's modes
@@ -341,15 +330,15 @@ impl Modes for NearModes {
         &self.eigenvalues
     }
 
-    /// (I + P)⁻¹ applied to the anchor's participations, to second order:
-    /// (I − P + P²) G₀, as two products over all the forces at once.
-    fn participations_of_phasors(&self, modal_forces: MatRef<'_, c64>) -> Mat<c64> {
-        let mut g = self.anchor.modes.participations_of(modal_forces);
-        let mut once = Mat::zeros(g.nrows(), g.ncols());
-        matmul(&mut once, Accum::Replace, self.p(), &g, ONE, Par::Seq);
-        // G₀ − P G₀ + P (P G₀).
-        matmul(&mut g, Accum::Add, self.p(), &once, ONE, Par::Seq);
-        g - once
+    /// (I + P)⁻¹ applied to the anchor's participation, to second order:
+    /// (I − P + P²) g₀.
+    fn participation_of_phasor(&self, re: &[f64], im: &[f64]) -> Vec<c64> {
+        let g = self.anchor.modes.participation_of_phasor(re, im);
+        let once = self.mix(&g);
+        let twice = self.mix(&once);
+        (g.iter().zip(once).zip(twice))
+            .map(|((g, a), b)| g - a + b)
+            .collect()
     }
 
     fn observation_of(&self, modal_row: &[f64]) -> Vec<c64> {
@@ -425,14 +414,14 @@ mod tests {
         let row = |dof: usize| -> Vec<f64> { (0..reduced.size()).map(|j| phi[(dof, j)]).collect() };
         let dof = |node: usize, d: usize| crate::model::DOF_PER_NODE * node + d;
         let force = row(dof(24, 0));
-        let force = Mat::<c64>::from_fn(force.len(), 1, |j, _| c64::new(force[j], 0.0));
+        let zero = vec![0.0; reduced.size()];
         let anchor = Arc::new(Anchor::new(&reduced, 330.0, 1.6).unwrap());
         let response = |m: &dyn Modes, out: &[f64], w: f64| -> c64 {
             let (o, p) = (
                 m.observation_of(out),
-                m.participations_of_phasors(force.as_ref()),
+                m.participation_of_phasor(&force, &zero),
             );
-            (m.eigenvalues().iter().zip(o).zip(p.col(0).iter()))
+            (m.eigenvalues().iter().zip(o).zip(p))
                 .map(|((l, o), p)| o * p / (c64::new(0.0, w) - l))
                 .sum()
         };

@@ -8,9 +8,8 @@
 //! r × r complex solve.
 
 use faer::diag::Diag;
-use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::DenseSolveCore;
-use faer::{Accum, Mat, MatRef, Par, c64};
+use faer::{Mat, Par, c64};
 
 use super::ReducedSystem;
 
@@ -186,22 +185,6 @@ impl ComplexModes {
                     .sum()
             })
             .collect()
-    }
-
-    /// The participations (V⁻¹)_{·,vel} F of complex modal force vectors,
-    /// one per column of `modal_forces` (r × forces, N/kg): 2r × forces,
-    /// one product for all of them.
-    pub fn participations_of(&self, modal_forces: MatRef<'_, c64>) -> Mat<c64> {
-        let mut out = Mat::zeros(self.eigenvalues.len(), modal_forces.ncols());
-        matmul(
-            &mut out,
-            Accum::Replace,
-            &self.participation,
-            modal_forces,
-            c64::new(1.0, 0.0),
-            Par::Seq,
-        );
-        out
     }
 
     /// The observation c S⁻¹ V_top of a modal output row c (r): the output's

@@ -22,8 +22,6 @@
 
 use std::f64::consts::TAU;
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatMut, MatRef, Par};
 use nalgebra::DMatrix;
 
 use super::SimError;
@@ -132,13 +130,12 @@ pub struct RawOutput {
     pub max_newton_iterations: usize,
 }
 
-/// Dense r × r matrix–vector product y = A x (faer's, with the CPU's
-/// widest vectors: the rub's one product per step).
-fn matvec(a: MatRef<'_, f64>, x: &[f64], y: &mut [f64]) {
-    let n = x.len();
-    let out = MatMut::from_column_major_slice_mut(y, n, 1);
-    let x = MatRef::from_column_major_slice(x, n, 1);
-    matmul(out, Accum::Replace, a, x, 1.0, Par::Seq);
+/// Row-major dense r × r matrix–vector product y = A x.
+fn matvec(a: &[f64], x: &[f64], y: &mut [f64]) {
+    let r = x.len();
+    for (yi, row) in y.iter_mut().zip(a.chunks_exact(r)) {
+        *yi = dot(row, x);
+    }
 }
 
 /// A relative displacement (m) and velocity (m/s), x and y.
@@ -170,8 +167,8 @@ struct Element<'a> {
 
 /// The effective matrix of the step at one speed and what follows from it.
 struct Effective {
-    /// S⁻¹, S = A I + B D(Ω) + E Λ (`Scheme::effective`), r × r.
-    s_inv: Mat<f64>,
+    /// S⁻¹, S = A I + B D(Ω) + E Λ (`Scheme::effective`), r × r row-major.
+    s_inv: Vec<f64>,
     /// (1 − αf) S⁻¹ Rᵀ of each element: the modal response to a unit new
     /// force in x and y.
     response: Vec<[Vec<f64>; 2]>,
@@ -223,7 +220,7 @@ impl Effective {
             })
             .collect();
         Effective {
-            s_inv: Mat::from_fn(r, r, |i, j| s_inv[(i, j)]),
+            s_inv: (0..r * r).map(|k| s_inv[(k / r, k % r)]).collect(),
             response,
             compliance,
         }
@@ -468,7 +465,7 @@ impl<'a> Integrator<'a> {
                     }
                 }
             }
-            matvec(effective.s_inv.as_ref(), &rhs, &mut q_new);
+            matvec(&effective.s_inv, &rhs, &mut q_new);
             for i in 0..r {
                 q_new[i] += hist[i];
             }

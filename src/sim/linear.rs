@@ -8,8 +8,6 @@
 //! a healthy run is exactly this; a rub run adds
 //! the response to the contact forces (`integrator`), by superposition.
 
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, Par};
 use nalgebra::{Complex, DMatrix, DVector};
 
 use super::SimError;
@@ -62,13 +60,6 @@ pub struct Grid {
 /// Samples between exact re-evaluations of a rotating phasor (the
 /// recurrence in between drifts by ~1e-16 per sample).
 const REANCHOR: usize = 1024;
-
-/// Bins per block of the background's products: the block's modal
-/// response (modes × bins) stays in the cache.
-const SPECTRAL_BLOCK: usize = 256;
-
-/// 1 + 0i.
-const ONE: Complex<f64> = Complex::new(1.0, 0.0);
 
 /// Every harmonic force of `s`: the unbalances (forward, m e Ω²), the
 /// tones' components, the loose mounts' static loads and the bows' elastic
@@ -325,50 +316,64 @@ pub(crate) fn add_spectral_response(
     let modes = ComplexModes::new(reduced, spin, ratio)
         .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
     let phi = reduced.basis();
-    // Φᵀ e_dof of each input (r × inputs), their participations (modes ×
-    // inputs), the outputs' observations (outputs × modes).
-    let inputs = Mat::<Complex<f64>>::from_fn(reduced.size(), spectra.inputs.len(), |j, i| {
-        Complex::new(phi[(spectra.inputs[i].dof, j)], 0.0)
-    });
-    let participation = modes.participations_of(inputs.as_ref());
-    let lambda = modes.eigenvalues();
-    let observation = Mat::<Complex<f64>>::from_fn(outputs.len(), lambda.len(), {
-        let rows: Vec<_> = outputs
-            .iter()
-            .map(|o| modes.observation_of(&o.row))
-            .collect();
-        move |o, k| rows[o][k]
-    });
-    let bins: Vec<usize> = spectra.bins.clone().collect();
-    let mut spectra_out = vec![vec![Complex::new(0.0, 0.0); bins.len()]; outputs.len()];
-    // Bin by bin Y = C diag(1/(iω − λ)) P X, as products over blocks of bins.
-    for (block, chunk) in bins.chunks(SPECTRAL_BLOCK).enumerate() {
-        let first = block * SPECTRAL_BLOCK;
-        let omega = |b: usize| std::f64::consts::TAU * spectra.frequency_hz(chunk[b]);
-        let forces = Mat::<Complex<f64>>::from_fn(spectra.inputs.len(), chunk.len(), |i, b| {
-            spectra.inputs[i].spectrum[first + b]
-        });
-        let mut modal = Mat::<Complex<f64>>::zeros(lambda.len(), chunk.len());
-        matmul(
-            &mut modal,
-            Accum::Replace,
-            &participation,
-            &forces,
-            ONE,
-            Par::Seq,
-        );
-        for (b, column) in modal.col_iter_mut().enumerate() {
-            let w = omega(b);
-            for (g, l) in column.iter_mut().zip(lambda) {
-                *g /= Complex::new(-l.re, w - l.im);
+    let participation: Vec<Vec<Complex<f64>>> = (spectra.inputs.iter())
+        .map(|input| {
+            let row: Vec<f64> = (0..reduced.size()).map(|j| phi[(input.dof, j)]).collect();
+            modes.participation_of(&row)
+        })
+        .collect();
+    let observation: Vec<Vec<Complex<f64>>> = outputs
+        .iter()
+        .map(|o| modes.observation_of(&o.row))
+        .collect();
+    // Real and imaginary parts apart, so that the per-bin passes over the
+    // modes vectorise.
+    let split = |v: &[Complex<f64>]| -> [Vec<f64>; 2] {
+        [
+            v.iter().map(|c| c.re).collect(),
+            v.iter().map(|c| c.im).collect(),
+        ]
+    };
+    let participation: Vec<[Vec<f64>; 2]> = participation.iter().map(|p| split(p)).collect();
+    let observation: Vec<[Vec<f64>; 2]> = observation.iter().map(|o| split(o)).collect();
+    let [lambda_re, lambda_im] = split(modes.eigenvalues());
+    let mut spectra_out = vec![vec![Complex::new(0.0, 0.0); spectra.bins.len()]; outputs.len()];
+    let (mut g_re, mut g_im) = (vec![0.0; lambda_re.len()], vec![0.0; lambda_re.len()]);
+    for (b, k) in spectra.bins.clone().enumerate() {
+        let omega = std::f64::consts::TAU * spectra.frequency_hz(k);
+        g_re.fill(0.0);
+        g_im.fill(0.0);
+        for (input, [p_re, p_im]) in spectra.inputs.iter().zip(&participation) {
+            let f = input.spectrum[b];
+            for (((gr, gi), pr), pi) in (g_re.iter_mut().zip(g_im.iter_mut())).zip(p_re).zip(p_im) {
+                *gr += pr * f.re - pi * f.im;
+                *gi += pr * f.im + pi * f.re;
             }
         }
-        let mut y = Mat::<Complex<f64>>::zeros(outputs.len(), chunk.len());
-        matmul(&mut y, Accum::Replace, &observation, &modal, ONE, Par::Seq);
-        for ((o, out), row) in outputs.iter().zip(spectra_out.iter_mut()).zip(y.row_iter()) {
-            for (b, v) in row.iter().enumerate() {
-                out[first + b] = v * quantity_factor(o.quantity, omega(b));
+        // g / (iω − λ) = g (a − ic) / (a² + c²), a = −Re λ, c = ω − Im λ.
+        for (((gr, gi), lr), li) in (g_re.iter_mut().zip(g_im.iter_mut()))
+            .zip(&lambda_re)
+            .zip(&lambda_im)
+        {
+            let (a, c) = (-lr, omega - li);
+            let scale = 1.0 / (a * a + c * c);
+            (*gr, *gi) = ((*gr * a + *gi * c) * scale, (*gi * a - *gr * c) * scale);
+        }
+        for ((o, [c_re, c_im]), y) in outputs.iter().zip(&observation).zip(spectra_out.iter_mut()) {
+            let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+            let lanes =
+                (c_re.chunks(4).zip(c_im.chunks(4))).zip(g_re.chunks(4).zip(g_im.chunks(4)));
+            for ((cr, ci), (gr, gi)) in lanes {
+                for l in 0..cr.len() {
+                    re[l] += cr[l] * gr[l] - ci[l] * gi[l];
+                    im[l] += cr[l] * gi[l] + ci[l] * gr[l];
+                }
             }
+            let at = Complex::new(
+                (re[0] + re[1]) + (re[2] + re[3]),
+                (im[0] + im[1]) + (im[2] + im[3]),
+            );
+            y[b] = at * quantity_factor(o.quantity, omega);
         }
     }
     let mut buffers = InverseBuffers::default();

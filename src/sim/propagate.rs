@@ -22,7 +22,6 @@
 //! at the first step's speed, so there is no start-up transient, or at
 //! rest (`integration.initial_state`).
 
-use faer::{Mat, MatRef};
 use nalgebra::Complex;
 
 use super::SimError;
@@ -272,39 +271,46 @@ struct Stage {
 /// A speed-locked force's coefficients in one segment's modes.
 struct Kernel {
     nu: f64,
-    first: Vec<C>,
-    second: Vec<C>,
-    /// `first` and `second` folded onto the kept modes per unit real and
-    /// imaginary part of a complex factor s ([`Folded`]): a knot's jump of
-    /// the particular response goes into the free part at half the cost
-    /// of a pass over every mode.
-    folded: [Folded; 2],
+    first: Split,
+    second: Split,
 }
 
-/// A modal vector v over every mode as it enters the kept modes of the
-/// free part when scaled by a complex s: fold(v s) = A Re s + B Im s, with
-/// A = v_k + conj v_j and B = i (v_k − conj v_j) for a pair (k, j), and
-/// A = v_k, B = i v_k for a real mode.
-struct Folded {
-    a: Lanes,
-    b: Lanes,
+/// A complex vector held as its real and imaginary parts, so that a
+/// multiply-add over it vectorises; the arithmetic is `Complex`'s, term by
+/// term, so the results are the same to the bit.
+struct Split {
+    re: Vec<f64>,
+    im: Vec<f64>,
 }
 
-impl Folded {
-    fn of(v: &[C], pairs: &[(usize, Option<usize>)]) -> Folded {
-        let i = C::new(0.0, 1.0);
-        let (a, b): (Vec<C>, Vec<C>) = (pairs.iter())
-            .map(|&(k, partner)| {
-                let own = v[k];
-                match partner {
-                    Some(j) => (own + v[j].conj(), i * (own - v[j].conj())),
-                    None => (own, i * own),
-                }
-            })
-            .unzip();
-        Folded {
-            a: Lanes::of(a.into_iter()),
-            b: Lanes::of(b.into_iter()),
+impl Split {
+    fn zeros(n: usize) -> Split {
+        Split {
+            re: vec![0.0; n],
+            im: vec![0.0; n],
+        }
+    }
+
+    fn push(&mut self, v: C) {
+        self.re.push(v.re);
+        self.im.push(v.im);
+    }
+
+    fn at(&self, k: usize) -> C {
+        C::new(self.re[k], self.im[k])
+    }
+
+    fn iter(&self) -> impl Iterator<Item = C> + '_ {
+        (self.re.iter().zip(&self.im)).map(|(&re, &im)| C::new(re, im))
+    }
+
+    /// self += b s, element by element (`Complex`'s product b · s).
+    fn add_scaled(&mut self, b: &Split, s: C) {
+        for ((xr, xi), (br, bi)) in
+            (self.re.iter_mut().zip(self.im.iter_mut())).zip(b.re.iter().zip(&b.im))
+        {
+            *xr += br * s.re - bi * s.im;
+            *xi += br * s.im + bi * s.re;
         }
     }
 }
@@ -312,34 +318,28 @@ impl Folded {
 impl Stage {
     fn new(
         modes: NearModes,
-        forces: MatRef<'_, C>,
+        forces: &[(Vec<f64>, Vec<f64>)],
         locked: &[LockedForce],
         outputs: &[Output],
         speeds: [f64; 2],
         h: f64,
     ) -> Stage {
         let lambda = modes.eigenvalues().to_vec();
-        let participations = modes.participations_of_phasors(forces);
-        let kernels: Vec<Kernel> = (participations.col_iter().zip(locked))
-            .map(|(participation, l)| {
+        let kernels: Vec<Kernel> = (forces.iter().zip(locked))
+            .map(|((re, im), l)| {
                 let nu = l.frequency(speeds);
-                let (mut first, mut second) = (Vec::new(), Vec::new());
-                for (l, &b) in lambda.iter().zip(participation.iter()) {
+                let participation = modes.participation_of_phasor(re, im);
+                let (mut first, mut second) = (Split::zeros(0), Split::zeros(0));
+                for (l, b) in lambda.iter().zip(participation) {
                     let inverse = 1.0 / (C::new(0.0, nu) - l);
                     first.push(b * inverse);
                     second.push(b * inverse * inverse);
                 }
-                let folded = [&first, &second].map(|v| Folded::of(v, modes.pairs()));
-                Kernel {
-                    nu,
-                    first,
-                    second,
-                    folded,
-                }
+                Kernel { nu, first, second }
             })
             .collect();
         let observation: Vec<Vec<C>> = outputs.iter().map(|o| o.observation(&modes)).collect();
-        let sum = |c: &[C], x: &[C]| c.iter().zip(x).map(|(c, x)| c * x).sum::<C>();
+        let sum = |c: &[C], x: &Split| c.iter().zip(x.iter()).map(|(c, x)| c * x).sum::<C>();
         let kept = |per_mode: &dyn Fn(usize) -> C| {
             Lanes::of(modes.pairs().iter().map(|&(k, _)| per_mode(k)))
         };
@@ -463,19 +463,28 @@ fn locked_response(
     let locked = locked_forces(s);
     let phi = reduced.basis();
     let r = reduced.size();
-    // Φᵀ F̂ of each force, one column each (r × forces).
-    let forces = Mat::<C>::from_fn(r, locked.len(), |j, f| {
-        (locked[f].forces.iter())
-            .map(|(dof, force)| force * phi[(*dof, j)])
-            .sum()
-    });
+    // Φᵀ F̂ of each force, real and imaginary parts.
+    let forces: Vec<(Vec<f64>, Vec<f64>)> = (locked.iter())
+        .map(|l| {
+            let modal =
+                |j: usize| -> C { l.forces.iter().map(|(dof, f)| f * phi[(*dof, j)]).sum() };
+            let m: Vec<C> = (0..r).map(modal).collect();
+            (
+                m.iter().map(|c| c.re).collect(),
+                m.iter().map(|c| c.im).collect(),
+            )
+        })
+        .collect();
     // c Φᵀ F̂ per force of each acceleration output: its direct part
     // (q̈ = … + Φᵀ f).
     let direct: Vec<Option<Vec<C>>> = (outputs.iter())
         .map(|o| {
             (o.quantity == Quantity::Acceleration).then(|| {
-                (forces.col_iter())
-                    .map(|f| o.row.iter().zip(f.iter()).map(|(a, b)| a * b).sum())
+                (forces.iter())
+                    .map(|(re, im)| {
+                        let dot = |x: &[f64]| o.row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+                        C::new(dot(re), dot(im))
+                    })
                     .collect()
             })
         })
@@ -519,14 +528,7 @@ fn locked_response(
         Ok(modes)
     };
     let stage_at = |at: [f64; 2]| -> Result<Stage, SimError> {
-        Ok(Stage::new(
-            modes_at(at)?,
-            forces.as_ref(),
-            &locked,
-            outputs,
-            at,
-            h,
-        ))
+        Ok(Stage::new(modes_at(at)?, &forces, &locked, outputs, at, h))
     };
     // Time at the start of step k.
     let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
@@ -728,24 +730,6 @@ impl Lanes {
         }
     }
 
-    /// ζ ← ζ + fold(v s), v given [`Folded`].
-    fn add_folded(&mut self, v: &Folded, s: C) {
-        let groups = (self
-            .re
-            .chunks_exact_mut(LANES)
-            .zip(self.im.chunks_exact_mut(LANES)))
-        .zip(
-            (v.a.re.chunks_exact(LANES).zip(v.a.im.chunks_exact(LANES)))
-                .zip(v.b.re.chunks_exact(LANES).zip(v.b.im.chunks_exact(LANES))),
-        );
-        for ((zr, zi), ((ar, ai), (br, bi))) in groups {
-            for l in 0..LANES {
-                zr[l] += ar[l] * s.re + br[l] * s.im;
-                zi[l] += ai[l] * s.re + bi[l] * s.im;
-            }
-        }
-    }
-
     /// Σ Re((x + τ y)_k ζ_k), [`LANES`] entries at a time with the partial
     /// sums in registers, in a fixed order (the same bytes on every
     /// machine and thread count); `y` = `None` for y = 0.
@@ -937,6 +921,7 @@ impl<'a> Knots<'a> {
         }
         let old = std::mem::take(&mut self.rate);
         self.aim(stage, &end);
+        let mut jump = Split::zeros(stage.modes.eigenvalues().len());
         for (f, (((k, new), old), (before, start))) in (stage.kernels.iter())
             .zip(&self.rate)
             .zip(&old)
@@ -946,12 +931,13 @@ impl<'a> Knots<'a> {
             let turn = self.turn.at(f);
             let (step, bend) = (turn * (before - start), turn * (new - old));
             if step != C::new(0.0, 0.0) {
-                free.add_folded(&k.folded[0], step);
+                jump.add_scaled(&k.first, step);
             }
             if bend != C::new(0.0, 0.0) {
-                free.add_folded(&k.folded[1], bend);
+                jump.add_scaled(&k.second, bend);
             }
         }
+        stage.add_folded(free, |k| jump.at(k));
     }
 
     /// Advances the forces by one step.
