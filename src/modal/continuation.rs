@@ -238,6 +238,28 @@ pub struct NearModes {
     mixing: Vec<c64>,
 }
 
+/// [`NearModes::mix`] as dispatched code (a closure would not be inlined
+/// into the CPU-specific function).
+struct Mix<'a> {
+    mixing: &'a [c64],
+    x: &'a [c64],
+    y: &'a mut [c64],
+}
+
+impl pulp::WithSimd for Mix<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        for (column, x) in self.mixing.chunks_exact(self.x.len()).zip(self.x) {
+            for (y, p) in self.y.iter_mut().zip(column) {
+                y.re = (-p.im).mul_add(x.im, p.re.mul_add(x.re, y.re));
+                y.im = p.im.mul_add(x.re, p.re.mul_add(x.im, y.im));
+            }
+        }
+    }
+}
+
 /// Iterations of η ← ζ − P η allowed before [`NearModes::in_these_modes`]
 /// solves I + P directly (ε ≤ 0.05 converges to rounding in about 12).
 const NEUMANN_ITERATIONS: usize = 40;
@@ -251,11 +273,15 @@ impl NearModes {
     }
 
     /// P x.
+    /// Compiled for the CPU's widest vectors and its FMA ([`pulp`]), each
+    /// product-sum one `f64::mul_add`: the same bits on every CPU.
     fn mix(&self, x: &[c64]) -> Vec<c64> {
         let mut y = vec![c64::new(0.0, 0.0); x.len()];
-        for (column, x) in self.mixing.chunks_exact(x.len()).zip(x) {
-            y.iter_mut().zip(column).for_each(|(y, p)| *y += p * x);
-        }
+        pulp::Arch::new().dispatch(Mix {
+            mixing: &self.mixing,
+            x,
+            y: &mut y,
+        });
         y
     }
 

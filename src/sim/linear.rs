@@ -326,8 +326,6 @@ pub(crate) fn add_spectral_response(
         .iter()
         .map(|o| modes.observation_of(&o.row))
         .collect();
-    // Real and imaginary parts apart, so that the per-bin passes over the
-    // modes vectorise.
     let split = |v: &[Complex<f64>]| -> [Vec<f64>; 2] {
         [
             v.iter().map(|c| c.re).collect(),
@@ -338,50 +336,95 @@ pub(crate) fn add_spectral_response(
     let observation: Vec<[Vec<f64>; 2]> = observation.iter().map(|o| split(o)).collect();
     let [lambda_re, lambda_im] = split(modes.eigenvalues());
     let mut spectra_out = vec![vec![Complex::new(0.0, 0.0); spectra.bins.len()]; outputs.len()];
-    let (mut g_re, mut g_im) = (vec![0.0; lambda_re.len()], vec![0.0; lambda_re.len()]);
-    for (b, k) in spectra.bins.clone().enumerate() {
-        let omega = std::f64::consts::TAU * spectra.frequency_hz(k);
-        g_re.fill(0.0);
-        g_im.fill(0.0);
-        for (input, [p_re, p_im]) in spectra.inputs.iter().zip(&participation) {
-            let f = input.spectrum[b];
-            for (((gr, gi), pr), pi) in (g_re.iter_mut().zip(g_im.iter_mut())).zip(p_re).zip(p_im) {
-                *gr += pr * f.re - pi * f.im;
-                *gi += pr * f.im + pi * f.re;
-            }
-        }
-        // g / (iω − λ) = g (a − ic) / (a² + c²), a = −Re λ, c = ω − Im λ.
-        for (((gr, gi), lr), li) in (g_re.iter_mut().zip(g_im.iter_mut()))
-            .zip(&lambda_re)
-            .zip(&lambda_im)
-        {
-            let (a, c) = (-lr, omega - li);
-            let scale = 1.0 / (a * a + c * c);
-            (*gr, *gi) = ((*gr * a + *gi * c) * scale, (*gi * a - *gr * c) * scale);
-        }
-        for ((o, [c_re, c_im]), y) in outputs.iter().zip(&observation).zip(spectra_out.iter_mut()) {
-            let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
-            let lanes =
-                (c_re.chunks(4).zip(c_im.chunks(4))).zip(g_re.chunks(4).zip(g_im.chunks(4)));
-            for ((cr, ci), (gr, gi)) in lanes {
-                for l in 0..cr.len() {
-                    re[l] += cr[l] * gr[l] - ci[l] * gi[l];
-                    im[l] += cr[l] * gi[l] + ci[l] * gr[l];
-                }
-            }
-            let at = Complex::new(
-                (re[0] + re[1]) + (re[2] + re[3]),
-                (im[0] + im[1]) + (im[2] + im[3]),
-            );
-            y[b] = at * quantity_factor(o.quantity, omega);
-        }
-    }
+    pulp::Arch::new().dispatch(BinResponses {
+        spectra: &spectra,
+        participation: &participation,
+        observation: &observation,
+        lambda: [&lambda_re, &lambda_im],
+        outputs,
+        out: &mut spectra_out,
+    });
     let mut buffers = InverseBuffers::default();
     for ((o, y), out) in outputs.iter().zip(&spectra_out).zip(series) {
         let response = &spectra.series_in(y, &mut buffers)[o.from..grid.len];
         out.iter_mut().zip(response).for_each(|(x, y)| *x += y);
     }
     Ok(())
+}
+
+/// The background's response bin by bin, Y = C diag(1/(iω − λ)) P X, as
+/// dispatched code: compiled for the CPU's widest vectors and its FMA
+/// ([`pulp`]), every product-sum one `f64::mul_add` (the same bits on
+/// every CPU). Real and imaginary parts apart, so the passes over the
+/// modes vectorise.
+struct BinResponses<'a> {
+    spectra: &'a ForceSpectra,
+    /// Per input, its participations (real, imaginary).
+    participation: &'a [[Vec<f64>; 2]],
+    /// Per output, its observations (real, imaginary).
+    observation: &'a [[Vec<f64>; 2]],
+    /// λ (real, imaginary).
+    lambda: [&'a [f64]; 2],
+    outputs: &'a [Output],
+    /// Per output, its response per bin.
+    out: &'a mut [Vec<Complex<f64>>],
+}
+
+impl pulp::WithSimd for BinResponses<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        let n = self.lambda[0].len();
+        let (mut g_re, mut g_im) = (vec![0.0; n], vec![0.0; n]);
+        for (b, k) in self.spectra.bins.clone().enumerate() {
+            let omega = std::f64::consts::TAU * self.spectra.frequency_hz(k);
+            g_re.fill(0.0);
+            g_im.fill(0.0);
+            for (input, [p_re, p_im]) in self.spectra.inputs.iter().zip(self.participation) {
+                let f = input.spectrum[b];
+                for (((gr, gi), pr), pi) in
+                    (g_re.iter_mut().zip(g_im.iter_mut())).zip(p_re).zip(p_im)
+                {
+                    *gr = (-pi).mul_add(f.im, pr.mul_add(f.re, *gr));
+                    *gi = pi.mul_add(f.re, pr.mul_add(f.im, *gi));
+                }
+            }
+            // g / (iω − λ) = g (a − ic) / (a² + c²), a = −Re λ, c = ω − Im λ.
+            for (((gr, gi), lr), li) in (g_re.iter_mut().zip(g_im.iter_mut()))
+                .zip(self.lambda[0])
+                .zip(self.lambda[1])
+            {
+                let (a, c) = (-lr, omega - li);
+                let scale = 1.0 / a.mul_add(a, c * c);
+                (*gr, *gi) = (
+                    gr.mul_add(a, *gi * c) * scale,
+                    gi.mul_add(a, -(*gr * c)) * scale,
+                );
+            }
+            for ((o, [c_re, c_im]), y) in self
+                .outputs
+                .iter()
+                .zip(self.observation)
+                .zip(self.out.iter_mut())
+            {
+                let (mut re, mut im) = ([0.0; 4], [0.0; 4]);
+                let lanes =
+                    (c_re.chunks(4).zip(c_im.chunks(4))).zip(g_re.chunks(4).zip(g_im.chunks(4)));
+                for ((cr, ci), (gr, gi)) in lanes {
+                    for l in 0..cr.len() {
+                        re[l] = (-ci[l]).mul_add(gi[l], cr[l].mul_add(gr[l], re[l]));
+                        im[l] = ci[l].mul_add(gr[l], cr[l].mul_add(gi[l], im[l]));
+                    }
+                }
+                let at = Complex::new(
+                    (re[0] + re[1]) + (re[2] + re[3]),
+                    (im[0] + im[1]) + (im[2] + im[3]),
+                );
+                y[b] = at * quantity_factor(o.quantity, omega);
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -612,13 +612,12 @@ fn locked_response(
             let end = states_before(knot_end);
             knots.next(&stage, &mut free, (t_start, restart), (time(knot_end), end));
         }
-        knots.step(&stage);
+        knots.step_and_observe(&stage, &mut forced);
         free.step(&stage.decay, &stage.observation, &mut sums);
         let t = t_start + h;
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
         // continuous there, only the direct part of an acceleration jumps.
-        knots.forced_outputs(&mut forced);
         if is_kink(k + 1) {
             let (after, now) = (knots.forces(&states_at(k + 1)), knots.value());
             for (forced, d) in forced.iter_mut().zip(&direct) {
@@ -714,7 +713,9 @@ impl Lanes {
         C::new(self.re[i], self.im[i])
     }
 
-    /// ζ ← `by` ζ, entry by entry (`Complex`'s product).
+    /// ζ ← `by` ζ, entry by entry, each product with one fused rounding
+    /// per part (`f64::mul_add`: the same bits on every CPU).
+    #[inline(always)]
     fn turn(&mut self, by: &Lanes) {
         let groups = (self
             .re
@@ -723,8 +724,8 @@ impl Lanes {
         .zip(by.re.chunks_exact(LANES).zip(by.im.chunks_exact(LANES)));
         for ((zr, zi), (dr, di)) in groups {
             for l in 0..LANES {
-                let re = zr[l] * dr[l] - zi[l] * di[l];
-                zi[l] = zr[l] * di[l] + zi[l] * dr[l];
+                let re = zr[l].mul_add(dr[l], -(zi[l] * di[l]));
+                zi[l] = zr[l].mul_add(di[l], zi[l] * dr[l]);
                 zr[l] = re;
             }
         }
@@ -733,6 +734,7 @@ impl Lanes {
     /// Σ Re((x + τ y)_k ζ_k), [`LANES`] entries at a time with the partial
     /// sums in registers, in a fixed order (the same bytes on every
     /// machine and thread count); `y` = `None` for y = 0.
+    #[inline(always)]
     fn observe(&self, x: &Lanes, y: Option<(&Lanes, f64)>) -> f64 {
         let mut lane = [0.0; LANES];
         let z = self.re.chunks_exact(LANES).zip(self.im.chunks_exact(LANES));
@@ -741,7 +743,7 @@ impl Lanes {
             None => {
                 for ((re, im), (cr, ci)) in z.zip(x) {
                     for l in 0..LANES {
-                        lane[l] += cr[l] * re[l] - ci[l] * im[l];
+                        lane[l] = (-ci[l]).mul_add(im[l], cr[l].mul_add(re[l], lane[l]));
                     }
                 }
             }
@@ -749,7 +751,8 @@ impl Lanes {
                 let y = y.re.chunks_exact(LANES).zip(y.im.chunks_exact(LANES));
                 for (((re, im), (xr, xi)), (yr, yi)) in z.zip(x).zip(y) {
                     for l in 0..LANES {
-                        lane[l] += (xr[l] + tau * yr[l]) * re[l] - (xi[l] + tau * yi[l]) * im[l];
+                        let (cr, ci) = (tau.mul_add(yr[l], xr[l]), tau.mul_add(yi[l], xi[l]));
+                        lane[l] = (-ci).mul_add(im[l], cr.mul_add(re[l], lane[l]));
                     }
                 }
             }
@@ -759,10 +762,55 @@ impl Lanes {
 
     /// One step of the free part: ζ ← e^{λh} ζ (`by`), then each
     /// observation's Σ Re(c_k ζ_k) into `sums` (one per observation).
+    /// Compiled for the CPU's widest vectors and its FMA ([`pulp`]).
     fn step(&mut self, by: &Lanes, observations: &[Lanes], sums: &mut [f64]) {
-        self.turn(by);
-        for (sum, c) in sums.iter_mut().zip(observations) {
-            *sum = self.observe(c, None);
+        pulp::Arch::new().dispatch(FreeStep {
+            free: self,
+            by,
+            observations,
+            sums,
+        })
+    }
+}
+
+/// [`Lanes::step`] as dispatched code (a closure would not be inlined
+/// into the CPU-specific function).
+struct FreeStep<'a> {
+    free: &'a mut Lanes,
+    by: &'a Lanes,
+    observations: &'a [Lanes],
+    sums: &'a mut [f64],
+}
+
+impl pulp::WithSimd for FreeStep<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        self.free.turn(self.by);
+        for (sum, c) in self.sums.iter_mut().zip(self.observations) {
+            *sum = self.free.observe(c, None);
+        }
+    }
+}
+
+/// [`Knots::step_and_observe`] as dispatched code.
+struct ForcedStep<'a> {
+    turn: &'a mut Lanes,
+    by: &'a Lanes,
+    forced: &'a [(Lanes, Lanes)],
+    tau: f64,
+    sums: &'a mut [f64],
+}
+
+impl pulp::WithSimd for ForcedStep<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) {
+        self.turn.turn(self.by);
+        for (sum, (x, y)) in self.sums.iter_mut().zip(self.forced) {
+            *sum = self.turn.observe(x, Some((y, self.tau)));
         }
     }
 }
@@ -940,18 +988,18 @@ impl<'a> Knots<'a> {
         stage.add_folded(free, |k| jump.at(k));
     }
 
-    /// Advances the forces by one step.
-    fn step(&mut self, stage: &Stage) {
+    /// Advances the forces by one step, then each output's forced part
+    /// into `sums` (vectorised as [`Lanes::step`]).
+    fn step_and_observe(&mut self, stage: &Stage, sums: &mut [f64]) {
         self.steps += 1;
-        self.turn.turn(&stage.turns);
-    }
-
-    /// Each output's forced part now into `sums`.
-    fn forced_outputs(&self, sums: &mut [f64]) {
         let tau = self.tau();
-        for (sum, (x, y)) in sums.iter_mut().zip(&self.forced) {
-            *sum = self.turn.observe(x, Some((y, tau)));
-        }
+        pulp::Arch::new().dispatch(ForcedStep {
+            turn: &mut self.turn,
+            by: &stage.turns,
+            forced: &self.forced,
+            tau,
+            sums,
+        })
     }
 
     /// ξ = η − the particular state now.
