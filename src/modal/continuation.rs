@@ -272,9 +272,8 @@ impl NearModes {
         y
     }
 
-    /// P x.
-    /// Compiled for the CPU's widest vectors and its FMA ([`pulp`]), each
-    /// product-sum one `f64::mul_add`: the same bits on every CPU.
+    /// P x, compiled for the CPU's widest vectors and its FMA ([`pulp`]),
+    /// each product-sum one `f64::mul_add`: the same bits on every CPU.
     fn mix(&self, x: &[c64]) -> Vec<c64> {
         let mut y = vec![c64::new(0.0, 0.0); x.len()];
         pulp::Arch::new().dispatch(Mix {

@@ -124,8 +124,9 @@ impl ForceSpectra {
     /// The time series (N) of a spectrum over the bins (e.g. an input's, or
     /// a response's), on the L-sample grid.
     pub fn series(&self, spectrum: &[Complex<f64>]) -> Vec<f64> {
-        self.series_in(spectrum, &mut InverseBuffers::default())
-            .to_vec()
+        let mut buffers = InverseBuffers::default();
+        self.series_in(spectrum, &mut buffers);
+        buffers.out
     }
 
     /// [`ForceSpectra::series`] in `buffers`, kept across the series of a

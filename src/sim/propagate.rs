@@ -613,7 +613,7 @@ fn locked_response(
             knots.next(&stage, &mut free, (t_start, restart), (time(knot_end), end));
         }
         knots.step_and_observe(&stage, &mut forced);
-        free.step(&stage.decay, &stage.observation, &mut sums);
+        free.step(&stage.decay, Observed::Plain(&stage.observation), &mut sums);
         let t = t_start + h;
         // A sample on a kink reads the force after it (a profile's state at
         // a table point is the segment's after it); the modal state is
@@ -760,57 +760,55 @@ impl Lanes {
         (lane[0] + lane[1]) + (lane[2] + lane[3])
     }
 
-    /// One step of the free part: ζ ← e^{λh} ζ (`by`), then each
-    /// observation's Σ Re(c_k ζ_k) into `sums` (one per observation).
-    /// Compiled for the CPU's widest vectors and its FMA ([`pulp`]).
-    fn step(&mut self, by: &Lanes, observations: &[Lanes], sums: &mut [f64]) {
-        pulp::Arch::new().dispatch(FreeStep {
-            free: self,
+    /// One step: ζ ← `by` ζ, then each observation's sum ([`Lanes::observe`])
+    /// into `sums`, compiled for the CPU's widest vectors and its FMA
+    /// ([`pulp`]). The free part (ζ ← e^{λh} ζ) and the forces' phasors
+    /// (ζ ← e^{iνh} ζ) both step so.
+    fn step(&mut self, by: &Lanes, observed: Observed, sums: &mut [f64]) {
+        pulp::Arch::new().dispatch(Step {
+            z: self,
             by,
-            observations,
+            observed,
             sums,
         })
     }
 }
 
-/// [`Lanes::step`] as dispatched code (a closure would not be inlined
-/// into the CPU-specific function).
-struct FreeStep<'a> {
-    free: &'a mut Lanes,
+/// What [`Lanes::step`] sums after its turn: per output, Σ Re(c_k ζ_k), or
+/// Σ Re((x + τ y)_k ζ_k) of coefficient pairs (x, y) at τ.
+#[derive(Clone, Copy)]
+enum Observed<'a> {
+    Plain(&'a [Lanes]),
+    Ramped(&'a [(Lanes, Lanes)], f64),
+}
+
+/// [`Lanes::step`] as dispatched code (a closure would not be inlined into
+/// the CPU-specific function, and its `mul_add`s would become library
+/// calls).
+struct Step<'a> {
+    z: &'a mut Lanes,
     by: &'a Lanes,
-    observations: &'a [Lanes],
+    observed: Observed<'a>,
     sums: &'a mut [f64],
 }
 
-impl pulp::WithSimd for FreeStep<'_> {
+impl pulp::WithSimd for Step<'_> {
     type Output = ();
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _: S) {
-        self.free.turn(self.by);
-        for (sum, c) in self.sums.iter_mut().zip(self.observations) {
-            *sum = self.free.observe(c, None);
-        }
-    }
-}
-
-/// [`Knots::step_and_observe`] as dispatched code.
-struct ForcedStep<'a> {
-    turn: &'a mut Lanes,
-    by: &'a Lanes,
-    forced: &'a [(Lanes, Lanes)],
-    tau: f64,
-    sums: &'a mut [f64],
-}
-
-impl pulp::WithSimd for ForcedStep<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _: S) {
-        self.turn.turn(self.by);
-        for (sum, (x, y)) in self.sums.iter_mut().zip(self.forced) {
-            *sum = self.turn.observe(x, Some((y, self.tau)));
+        self.z.turn(self.by);
+        match self.observed {
+            Observed::Plain(cs) => {
+                for (sum, c) in self.sums.iter_mut().zip(cs) {
+                    *sum = self.z.observe(c, None);
+                }
+            }
+            Observed::Ramped(pairs, tau) => {
+                for (sum, (x, y)) in self.sums.iter_mut().zip(pairs) {
+                    *sum = self.z.observe(x, Some((y, tau)));
+                }
+            }
         }
     }
 }
@@ -989,17 +987,11 @@ impl<'a> Knots<'a> {
     }
 
     /// Advances the forces by one step, then each output's forced part
-    /// into `sums` (vectorised as [`Lanes::step`]).
+    /// into `sums`.
     fn step_and_observe(&mut self, stage: &Stage, sums: &mut [f64]) {
         self.steps += 1;
-        let tau = self.tau();
-        pulp::Arch::new().dispatch(ForcedStep {
-            turn: &mut self.turn,
-            by: &stage.turns,
-            forced: &self.forced,
-            tau,
-            sums,
-        })
+        let observed = Observed::Ramped(&self.forced, self.tau());
+        self.turn.step(&stage.turns, observed, sums);
     }
 
     /// ξ = η − the particular state now.
