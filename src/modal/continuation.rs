@@ -328,6 +328,35 @@ impl NearModes {
         &self.anchor.pairs
     }
 
+    /// A modal vector over every mode folded onto the kept modes
+    /// ([`Self::pairs`]): x_k + conj(x_k̄) on a pair's upper member k, x_k on
+    /// a real mode. For the modal state η of a real state, Re Σ_k c_k η_k
+    /// over every mode is Re Σ c_k ζ_k over the folded ζ (c_k̄ = conj c_k),
+    /// and ζ_k moves as η_k does: half the modes carry a real response.
+    pub fn fold(&self, full: &[c64]) -> Vec<c64> {
+        (self.pairs().iter())
+            .map(|&(k, partner)| full[k] + partner.map_or(c64::new(0.0, 0.0), |j| full[j].conj()))
+            .collect()
+    }
+
+    /// The modal state over every mode of the real state that the kept
+    /// modes hold as `kept` ([`Self::fold`]): conjugate-symmetric, ζ/2 on a
+    /// pair's upper member and its conjugate on the other, Re ζ on a real
+    /// mode.
+    pub fn unfold(&self, kept: &[c64]) -> Vec<c64> {
+        let mut full = vec![c64::new(0.0, 0.0); self.eigenvalues.len()];
+        for (&(k, partner), z) in self.pairs().iter().zip(kept) {
+            match partner {
+                Some(j) => {
+                    full[k] = c64::new(z.re / 2.0, z.im / 2.0);
+                    full[j] = c64::new(z.re / 2.0, -z.im / 2.0);
+                }
+                None => full[k] = c64::new(z.re, 0.0),
+            }
+        }
+        full
+    }
+
     /// η carried into `next`'s modes: the physical state kept, through the
     /// anchors' V₀ when the two sets stem from different anchors.
     pub fn carry(&self, next: &NearModes, eta: &[c64]) -> Vec<c64> {

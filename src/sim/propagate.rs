@@ -246,7 +246,59 @@ const KNOT_SPACING_S: f64 = 1e-4;
 /// tolerance's 9.6e-5, ε = 0.005 adds 5e-5, ε = 0.003 1e-5; in the
 /// 92-mode basis of a 20 s run-up ε = 0.01 already adds less than 1 % to
 /// the tolerance's error (docs/simulation.md).
-const MIXING_SQUARED_PER_TOLERANCE: f64 = 0.02;
+pub(crate) const MIXING_SQUARED_PER_TOLERANCE: f64 = 0.02;
+
+/// The modes along a run's segments: continued from the last
+/// decomposition while they can be ([`MIXING_SQUARED_PER_TOLERANCE`]),
+/// else decomposed anew at the segment's speeds. The linear part and the
+/// contact response (`sim::contact_modes`) walk the same segments and so
+/// get the same modes.
+pub(crate) struct ModeTrack<'a> {
+    reduced: &'a ReducedSystem,
+    /// κ with the outer spool locked to the inner, else `None`.
+    locked_ratio: Option<f64>,
+    /// Speeds the modes move with: 1 (locked) or 2.
+    spools: usize,
+    /// Largest mixing coefficient continued.
+    mixing_limit: f64,
+    anchor: Option<Arc<Anchor>>,
+    /// The scenario's name, for errors.
+    name: &'a str,
+}
+
+impl<'a> ModeTrack<'a> {
+    /// The track of `s`'s runs in `reduced`.
+    pub(crate) fn new(s: &'a Scenario, reduced: &'a ReducedSystem) -> ModeTrack<'a> {
+        let speeds = s.speeds();
+        ModeTrack {
+            reduced,
+            locked_ratio: speeds.locked_ratio,
+            spools: speeds.independent().len(),
+            mixing_limit: (s.integration.speed_tolerance() * MIXING_SQUARED_PER_TOLERANCE).sqrt(),
+            anchor: None,
+            name: &s.name,
+        }
+    }
+
+    /// The modes at inner and outer speeds Ω1, Ω2 (rad/s).
+    pub(crate) fn at(&mut self, at: [f64; 2]) -> Result<NearModes, SimError> {
+        let coordinates = &at[..self.spools];
+        if let Some(near) =
+            (self.anchor.as_ref()).and_then(|a| Anchor::near(a, coordinates, self.mixing_limit))
+        {
+            return Ok(near);
+        }
+        let fresh = match self.locked_ratio {
+            Some(ratio) => Anchor::new(self.reduced, at[0], ratio),
+            None => Anchor::free(self.reduced, at),
+        }
+        .map_err(|e| SimError::Modal(format!("scenario {}: {e}", self.name)))?;
+        let fresh = Arc::new(fresh);
+        let modes = Anchor::itself(&fresh);
+        self.anchor = Some(fresh);
+        Ok(modes)
+    }
+}
 
 /// One segment's modes and per-force coefficients.
 struct Stage {
@@ -294,10 +346,6 @@ impl Split {
     fn push(&mut self, v: C) {
         self.re.push(v.re);
         self.im.push(v.im);
-    }
-
-    fn at(&self, k: usize) -> C {
-        C::new(self.re[k], self.im[k])
     }
 
     fn iter(&self) -> impl Iterator<Item = C> + '_ {
@@ -360,11 +408,10 @@ impl Stage {
         }
     }
 
-    /// A modal vector over every mode (the free part ξ, or a part of it;
-    /// mode k's entry `full(k)`) folded onto the kept modes, added to `free`.
-    fn add_folded(&self, free: &mut Lanes, full: impl Fn(usize) -> C) {
-        for (i, &(k, partner)) in self.modes.pairs().iter().enumerate() {
-            let v = full(k) + partner.map_or(C::new(0.0, 0.0), |j| full(j).conj());
+    /// A modal vector over every mode (the free part ξ, or a part of it)
+    /// folded onto the kept modes ([`NearModes::fold`]), added to `free`.
+    fn add_folded(&self, free: &mut Lanes, full: &[C]) {
+        for (i, v) in self.modes.fold(full).into_iter().enumerate() {
             free.re[i] += v.re;
             free.im[i] += v.im;
         }
@@ -373,26 +420,15 @@ impl Stage {
     /// `full` folded onto the kept modes.
     fn fold(&self, full: &[C]) -> Lanes {
         let mut free = Lanes::zeros(self.modes.pairs().len());
-        self.add_folded(&mut free, |k| full[k]);
+        self.add_folded(&mut free, full);
         free
     }
 
     /// The modal state over every mode of the real physical state that the
-    /// kept modes hold as `free`: conjugate-symmetric, ζ/2 on a pair's
-    /// upper member and its conjugate on the other, Re ζ on a real mode.
+    /// kept modes hold as `free` ([`NearModes::unfold`]).
     fn unfold(&self, free: &Lanes) -> Vec<C> {
-        let mut full = vec![C::new(0.0, 0.0); self.modes.eigenvalues().len()];
-        for (&(k, partner), (re, im)) in self.modes.pairs().iter().zip(free.re.iter().zip(&free.im))
-        {
-            match partner {
-                Some(j) => {
-                    full[k] = C::new(re / 2.0, im / 2.0);
-                    full[j] = C::new(re / 2.0, -im / 2.0);
-                }
-                None => full[k] = C::new(*re, 0.0),
-            }
-        }
-        full
+        let kept: Vec<C> = (0..self.modes.pairs().len()).map(|i| free.at(i)).collect();
+        self.modes.unfold(&kept)
     }
 
     /// The particular modal state of the forces whose current values are
@@ -504,31 +540,16 @@ fn locked_response(
     let mut series: Vec<Vec<f64>> = (outputs.iter())
         .map(|o| vec![0.0; grid.len.saturating_sub(o.from)])
         .collect();
-    // Modes continued from the last decomposition while they can be
-    // (`MIXING_LIMIT`), else decomposed anew at the segment's speed.
-    let anchor: RefCell<Option<Arc<Anchor>>> = RefCell::new(None);
-    let mixing_limit = (s.integration.speed_tolerance() * MIXING_SQUARED_PER_TOLERANCE).sqrt();
-    // At inner and outer speeds Ω1, Ω2 (rad/s).
-    let modes_at = |at: [f64; 2]| -> Result<NearModes, SimError> {
-        let mut current = anchor.borrow_mut();
-        let coordinates = &at[..spools.len()];
-        if let Some(near) =
-            (current.as_ref()).and_then(|a| Anchor::near(a, coordinates, mixing_limit))
-        {
-            return Ok(near);
-        }
-        let fresh = match speeds.locked_ratio {
-            Some(ratio) => Anchor::new(reduced, at[0], ratio),
-            None => Anchor::free(reduced, at),
-        }
-        .map_err(|e| SimError::Modal(format!("scenario {}: {e}", s.name)))?;
-        let fresh = Arc::new(fresh);
-        let modes = Anchor::itself(&fresh);
-        *current = Some(fresh);
-        Ok(modes)
-    };
+    let track = RefCell::new(ModeTrack::new(s, reduced));
     let stage_at = |at: [f64; 2]| -> Result<Stage, SimError> {
-        Ok(Stage::new(modes_at(at)?, &forces, &locked, outputs, at, h))
+        Ok(Stage::new(
+            track.borrow_mut().at(at)?,
+            &forces,
+            &locked,
+            outputs,
+            at,
+            h,
+        ))
     };
     // Time at the start of step k.
     let time = |k: usize| grid.first_time + (k as f64 - 1.0) * h;
@@ -983,7 +1004,8 @@ impl<'a> Knots<'a> {
                 jump.add_scaled(&k.second, bend);
             }
         }
-        stage.add_folded(free, |k| jump.at(k));
+        let jump: Vec<C> = jump.iter().collect();
+        stage.add_folded(free, &jump);
     }
 
     /// Advances the forces by one step, then each output's forced part
