@@ -2,8 +2,9 @@
 decoding of every message): equal bits on every topic, fewer bytes read."""
 
 import numpy as np
+import pytest
 
-from rubsim import Dataset, Recording, reference
+from rubsim import Dataset, Recording, reference, truth_path
 
 
 def _bits_equal(a, b):
@@ -50,3 +51,10 @@ def test_measured_and_truth_files_read_like_the_reference(dataset):
 
 def test_complete_file_reads_like_the_reference(complete):
     _check(complete)
+
+
+def test_a_truth_sidecar_opened_alone_is_refused_by_name(dataset):
+    ds = Dataset(dataset)
+    sidecar = truth_path(ds.path(0))
+    with pytest.raises(ValueError, match="a truth sidecar; open its measured recording"):
+        Recording(sidecar)

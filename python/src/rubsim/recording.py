@@ -68,10 +68,10 @@ class Recording:
     def __init__(self, path):
         self.path = os.fspath(path)
         self._main = _File(self.path)
+        self._sidecar = None
         if self._main.content == "truth":
             self.close()
             raise ValueError(f"{self.path}: a truth sidecar; open its measured recording")
-        self._sidecar = None
         self._sidecar_checked = self._main.content == "complete"
 
     def close(self):
