@@ -7,14 +7,17 @@
 //! The structure is linear and only the contact force depends on its
 //! motion, so a run is the linear response to every other force (unbalance,
 //! tones, background: `sim::linear`, in closed form) plus the response to
-//! the contact forces, integrated here from rest. In modal coordinates q
-//! (u = Φ_r q, Φ_rᵀ M Φ_r = I) each step solves
+//! the contact forces, integrated here from rest: Newmark in the complex
+//! modes (`sim::contact_modes`, O(modes) a step), any scheme in modal
+//! coordinates q (u = Φ_r q, Φ_rᵀ M Φ_r = I), where each step solves
 //! S q_{n+1} = R^T F + (history terms), S = a0 I + a1 D + Λ, with D the
 //! projected damping and gyroscopic matrix at the speed, so S⁻¹ is formed
 //! once at a constant speed and once per speed segment
-//! (`propagate::segments`) under a speed profile. The rub force depends only on the rotor–casing relative
-//! displacement, the linear part's d_ext plus the contact part's d = R q,
-//! so d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext), H = R S⁻¹ Rᵀ (2 × 2),
+//! (`propagate::segments`) under a speed profile ([`ContactResponse`]
+//! is what the two forms share). The rub force depends only on the
+//! rotor–casing relative displacement, the linear part's d_ext plus the
+//! contact part's d = R q, so d = d_pred + H F(d + d_ext, ḋ(d) + ḋ_ext),
+//! H = R S⁻¹ Rᵀ (2 × 2),
 //! is solved by Newton on 2 unknowns each step, with ḋ tied to d by the
 //! Newmark relations: the contact is fully implicit, the linear part never
 //! refactorised. With every mode retained this is exactly the full-order
@@ -25,11 +28,12 @@ use std::f64::consts::TAU;
 use nalgebra::DMatrix;
 
 use super::SimError;
+use super::contact_modes::ContactModes;
 use super::events::ContactEvent;
 use super::events::ContactTracker;
 use super::linear::{Grid, Output};
 use super::looseness::LooseMount;
-use super::propagate::{Segment, segments};
+use super::propagate::{ModeTrack, Segment, segments};
 use super::scenario::{Quantity, Rub, Scenario};
 use super::scheme::Scheme;
 use super::speed::SpoolSpeeds;
@@ -227,6 +231,156 @@ impl Effective {
     }
 }
 
+/// The structure's response to the nonlinear forces, one scheme's steps:
+/// each step predicts the elements' response without the new forces,
+/// solves them (`Integrator::solve`, through the compliance H) and closes.
+pub(crate) trait ContactResponse {
+    /// Enters speed segment `k` before its first step.
+    fn enter(&mut self, k: usize) -> Result<(), SimError>;
+    /// Starts a step: the state without the new forces; returns each
+    /// element's predicted response d (m).
+    fn predict(&mut self) -> Vec<[f64; 2]>;
+    /// H: the elements' response to unit new forces, (2m)² row-major (m/N).
+    fn compliance(&self) -> &[f64];
+    /// Ends the step with the new forces (N).
+    fn close(&mut self, forces: &[[f64; 2]]);
+    /// Probe `k` now (its SI unit).
+    fn probe(&self, k: usize) -> f64;
+    /// ½q̇ᵀq̇ + ½qᵀΛq now (J).
+    fn energy(&self) -> f64;
+}
+
+/// The step in the modal coordinates q, q̇, q̈: a dense product with S⁻¹
+/// a step; any [`Scheme`].
+struct Physical<'i, 'a> {
+    it: &'i Integrator<'a>,
+    effective: Option<Effective>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    q_new: Vec<f64>,
+    /// The step's history terms (`Scheme::history`).
+    hist: Vec<f64>,
+    rhs: Vec<f64>,
+    /// Each element's force at the previous step: generalised-α weighs it
+    /// by αf in the balance.
+    force_n: Vec<[f64; 2]>,
+}
+
+impl<'i, 'a> Physical<'i, 'a> {
+    fn new(it: &'i Integrator<'a>) -> Physical<'i, 'a> {
+        let r = it.reduced.size();
+        Physical {
+            it,
+            effective: None,
+            q: vec![0.0; r],
+            v: vec![0.0; r],
+            a: vec![0.0; r],
+            q_new: vec![0.0; r],
+            hist: vec![0.0; r],
+            rhs: vec![0.0; r],
+            force_n: vec![[0.0; 2]; it.elements.len()],
+        }
+    }
+
+    fn effective(&self) -> &Effective {
+        self.effective
+            .as_ref()
+            .expect("a segment entered before stepping")
+    }
+}
+
+impl ContactResponse for Physical<'_, '_> {
+    fn enter(&mut self, k: usize) -> Result<(), SimError> {
+        self.effective = Some(self.it.effective(k));
+        Ok(())
+    }
+
+    fn predict(&mut self) -> Vec<[f64; 2]> {
+        let (scheme, r) = (self.it.scheme, self.q.len());
+        // q' = h + S⁻¹ (g + αf Rᵀ F_n) + (1 − αf) S⁻¹ Rᵀ F_{n+1}, the
+        // damping matrix eliminated from the history (`Scheme::history`;
+        // no external force: the nonlinear response only): one dense
+        // product per step.
+        for i in 0..r {
+            (self.hist[i], self.rhs[i]) =
+                scheme.history(self.it.omega_sq[i], self.q[i], self.v[i], self.a[i]);
+        }
+        if scheme.alpha_f != 0.0 {
+            for (e, f) in self.it.elements.iter().zip(&self.force_n) {
+                for (dir, fd) in f.iter().enumerate().filter(|(_, f)| **f != 0.0) {
+                    for (x, row) in self.rhs.iter_mut().zip(&e.rel[dir]) {
+                        *x += scheme.alpha_f * fd * row;
+                    }
+                }
+            }
+        }
+        let effective = self
+            .effective
+            .as_ref()
+            .expect("a segment entered before stepping");
+        matvec(&effective.s_inv, &self.rhs, &mut self.q_new);
+        for (q, h) in self.q_new.iter_mut().zip(&self.hist) {
+            *q += h;
+        }
+        (self.it.elements.iter())
+            .map(|e| [dot(&e.rel[0], &self.q_new), dot(&e.rel[1], &self.q_new)])
+            .collect()
+    }
+
+    fn compliance(&self) -> &[f64] {
+        &self.effective().compliance
+    }
+
+    fn close(&mut self, forces: &[[f64; 2]]) {
+        let scheme = self.it.scheme;
+        let effective = self
+            .effective
+            .as_ref()
+            .expect("a segment entered before stepping");
+        for (response, f) in effective.response.iter().zip(forces) {
+            for ((qi, rx), ry) in self.q_new.iter_mut().zip(&response[0]).zip(&response[1]) {
+                *qi += rx * f[0] + ry * f[1];
+            }
+        }
+        self.force_n = forces.to_vec();
+        for i in 0..self.q.len() {
+            let dq = self.q_new[i] - self.q[i];
+            let a_new = scheme.acceleration(dq, self.v[i], self.a[i]);
+            self.v[i] = scheme.velocity(dq, self.v[i], self.a[i]);
+            self.a[i] = a_new;
+            self.q[i] = self.q_new[i];
+        }
+    }
+
+    fn probe(&self, k: usize) -> f64 {
+        let state = match self.it.scenario.outputs[k].quantity {
+            Quantity::Displacement => &self.q,
+            Quantity::Velocity => &self.v,
+            Quantity::Acceleration => &self.a,
+        };
+        dot(&self.it.probe_rows[k], state)
+    }
+
+    fn energy(&self) -> f64 {
+        let kinetic: f64 = self.v.iter().map(|x| 0.5 * x * x).sum();
+        let strain: f64 = (self.q.iter().zip(&self.it.omega_sq))
+            .map(|(x, w2)| 0.5 * w2 * x * x)
+            .sum();
+        kinetic + strain
+    }
+}
+
+/// Where the contact response is stepped: Newmark in the complex modes
+/// (`sim::contact_modes`: O(modes) a step), any scheme in the modal
+/// coordinates (a dense product a step; generalised-α has no diagonal
+/// form there).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Stepping {
+    Modes,
+    Physical,
+}
+
 /// A prepared integration of one scenario.
 pub struct Integrator<'a> {
     scenario: &'a Scenario,
@@ -364,6 +518,20 @@ impl<'a> Integrator<'a> {
     /// contact force depends on the motion, through the total rotor–casing
     /// displacement and velocity).
     pub fn run(&self, record_from: f64, track_energy: bool) -> Result<RawOutput, SimError> {
+        let stepping = match self.scheme.is_newmark() {
+            true => Stepping::Modes,
+            false => Stepping::Physical,
+        };
+        self.run_stepped(record_from, track_energy, stepping)
+    }
+
+    /// [`Self::run`] with the contact response stepped as `stepping` says.
+    fn run_stepped(
+        &self,
+        record_from: f64,
+        track_energy: bool,
+        stepping: Stepping,
+    ) -> Result<RawOutput, SimError> {
         let dt = self.plan.time_step;
         let first_step = ((record_from - self.plan.start) / dt).round().max(1.0) as usize - 1;
         let kept = self.plan.steps - first_step;
@@ -415,15 +583,50 @@ impl<'a> Integrator<'a> {
             max_newton_iterations: 0,
         };
         if !self.elements.is_empty() {
-            self.integrate_nonlinear(&mut out, &parts)?;
+            self.integrate_nonlinear(&mut out, &parts, (stepping, track_energy))?;
         }
         Ok(out)
     }
 
     /// Integrates the response to the nonlinear forces from rest and adds
     /// it to the probes of `out`; fills the rub force, events and energy.
-    fn integrate_nonlinear(&self, out: &mut RawOutput, lin: &[LinearPart]) -> Result<(), SimError> {
-        let r = self.reduced.size();
+    fn integrate_nonlinear(
+        &self,
+        out: &mut RawOutput,
+        lin: &[LinearPart],
+        (stepping, track_energy): (Stepping, bool),
+    ) -> Result<(), SimError> {
+        if stepping == Stepping::Physical {
+            return self.integrate_with(out, lin, Physical::new(self));
+        }
+        let rows = (self.elements.iter())
+            .flat_map(|e| e.rel.iter().map(Vec::as_slice))
+            .collect();
+        let probes = (self.probe_rows.iter().zip(&self.scenario.outputs))
+            .map(|(row, p)| Output {
+                row: row.clone(),
+                quantity: p.quantity,
+                from: 0,
+            })
+            .collect();
+        let modes = ContactModes::new(
+            ModeTrack::new(self.scenario, self.reduced),
+            &self.segments,
+            self.plan.time_step,
+            rows,
+            probes,
+            (&self.omega_sq, track_energy),
+        );
+        self.integrate_with(out, lin, modes)
+    }
+
+    /// [`Self::integrate_nonlinear`] with the structure stepped by `structure`.
+    fn integrate_with(
+        &self,
+        out: &mut RawOutput,
+        lin: &[LinearPart],
+        mut structure: impl ContactResponse,
+    ) -> Result<(), SimError> {
         let dt = self.plan.time_step;
         let scheme = self.scheme;
         let m = self.elements.len();
@@ -432,46 +635,19 @@ impl<'a> Integrator<'a> {
         let mut response = vec![vec![0.0; kept]; self.probe_rows.len()];
         let rub = self.scenario.rub.as_ref();
         let mut tracker = rub.map(|rb| ContactTracker::new(rb.blades));
-        let (mut q, mut v, mut a) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
         let mut previous = vec![Kinematics::default(); m];
         let mut accel_n = vec![[0.0; 2]; m];
-        let (mut hist, mut rhs, mut q_new) = (vec![0.0; r], vec![0.0; r], vec![0.0; r]);
-        // Each element's force at the previous step: generalised-α weighs it
-        // by αf in the balance.
-        let mut force_n = vec![[0.0; 2]; m];
-        let mut effective = self.effective(0);
+        structure.enter(0)?;
         let mut next_segment = 1;
         // The inner spool at the end of each step, for the blades' angles.
         let mut inner = rub.map(|_| (self.speeds.inner).states_on(self.plan.start + dt, dt));
         for step in 0..self.plan.steps {
             if (self.segments.get(next_segment)).is_some_and(|sg| sg.first_step == step) {
-                effective = self.effective(next_segment);
+                structure.enter(next_segment)?;
                 next_segment += 1;
             }
             let t = self.plan.start + (step + 1) as f64 * dt;
-            // q' = h + S⁻¹ (g + αf Rᵀ F_n) + (1 − αf) S⁻¹ Rᵀ F_{n+1}, the
-            // damping matrix eliminated from the history (`Scheme::history`;
-            // no external force: the nonlinear response only): one dense
-            // product per step.
-            for i in 0..r {
-                (hist[i], rhs[i]) = scheme.history(self.omega_sq[i], q[i], v[i], a[i]);
-            }
-            if scheme.alpha_f != 0.0 {
-                for (e, f) in self.elements.iter().zip(&force_n) {
-                    for (dir, fd) in f.iter().enumerate().filter(|(_, f)| **f != 0.0) {
-                        for (x, row) in rhs.iter_mut().zip(&e.rel[dir]) {
-                            *x += scheme.alpha_f * fd * row;
-                        }
-                    }
-                }
-            }
-            matvec(&effective.s_inv, &rhs, &mut q_new);
-            for i in 0..r {
-                q_new[i] += hist[i];
-            }
-            let predicted: Vec<[f64; 2]> = (self.elements.iter())
-                .map(|e| [dot(&e.rel[0], &q_new), dot(&e.rel[1], &q_new)])
-                .collect();
+            let predicted = structure.predict();
             let external: Vec<Kinematics> = (lin.iter())
                 .map(|l| Kinematics {
                     displacement: [0, 1].map(|k| l.displacement[k][step]),
@@ -488,13 +664,9 @@ impl<'a> Integrator<'a> {
                 external: &external,
             };
             let (d, forces, iters) =
-                self.solve(&step_state, &effective.compliance, &mut tracker)?;
+                self.solve(&step_state, structure.compliance(), &mut tracker)?;
             out.max_newton_iterations = out.max_newton_iterations.max(iters);
-            for (response, f) in effective.response.iter().zip(&forces) {
-                for ((qi, rx), ry) in q_new.iter_mut().zip(&response[0]).zip(&response[1]) {
-                    *qi += rx * f[0] + ry * f[1];
-                }
-            }
+            structure.close(&forces);
             for k in 0..m {
                 let total = [0, 1].map(|i| d[k][i] + external[k].displacement[i]);
                 if total[0].hypot(total[1]).partial_cmp(&BLOW_UP_DISPLACEMENT)
@@ -519,34 +691,16 @@ impl<'a> Integrator<'a> {
                     velocity: dv,
                 };
                 accel_n[k] = da;
-                force_n[k] = forces[k];
             }
             if let Some(tr) = tracker.as_mut() {
                 tr.advance(t, dt);
-            }
-            for i in 0..r {
-                let dq = q_new[i] - q[i];
-                let a_new = scheme.acceleration(dq, v[i], a[i]);
-                v[i] = scheme.velocity(dq, v[i], a[i]);
-                a[i] = a_new;
-                q[i] = q_new[i];
             }
             if step < first_step {
                 continue;
             }
             let sample = step - first_step;
-            for (k, (row, p)) in self
-                .probe_rows
-                .iter()
-                .zip(&self.scenario.outputs)
-                .enumerate()
-            {
-                let state = match p.quantity {
-                    Quantity::Displacement => &q,
-                    Quantity::Velocity => &v,
-                    Quantity::Acceleration => &a,
-                };
-                let value = dot(row, state);
+            for (k, p) in self.scenario.outputs.iter().enumerate() {
+                let value = structure.probe(k);
                 if !value.is_finite() {
                     return Err(self.blow_up(t, format!("{} = {value}", p.name())));
                 }
@@ -562,12 +716,6 @@ impl<'a> Integrator<'a> {
                 out.rub_force[1][sample] = forces[k][1];
             }
             if let Some(e) = out.energy.as_mut() {
-                let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
-                let strain: f64 = q
-                    .iter()
-                    .zip(&self.omega_sq)
-                    .map(|(x, w2)| 0.5 * w2 * x * x)
-                    .sum();
                 let stops: f64 = (self.elements.iter().zip(&d))
                     .map(|(el, d)| match el.law {
                         Law::Mount(mount) => mount.potential(*d),
@@ -575,7 +723,7 @@ impl<'a> Integrator<'a> {
                     })
                     .sum();
                 let contact = tracker.as_ref().map_or(0.0, |tr| tr.potential(rub));
-                e.push(kinetic + strain + stops + contact);
+                e.push(structure.energy() + stops + contact);
             }
         }
         let events =
@@ -821,4 +969,76 @@ fn solve_small(
         x[row] = (b[row] - rest) / a[row][row];
     }
     Some(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rub response stepped in complex modes against the same Newmark
+    /// scheme in modal coordinates: the paper's κ = 1.6 rub case (0.3 s,
+    /// 30 ms settling), at constant speed and under a 1 %, 2 Hz drift.
+    /// Returns the largest RMS difference over the probes and the rub
+    /// force, relative to each series' RMS.
+    fn modes_against_physical(drift: bool) -> f64 {
+        let mut text = std::fs::read_to_string("scenarios/paper_fig10_rub_k1.6.toml").unwrap();
+        if drift {
+            text = text.replacen(
+                "ratio = 1.6",
+                "ratio = 1.6\n\n[operating.profile]\nkind = \"drift\"\npercent = 1.0\n\
+                 bandwidth_hz = 2.0\nseed = 3",
+                1,
+            );
+        }
+        let path = std::env::temp_dir().join(format!("rubsim_contact_modes_{drift}.toml"));
+        std::fs::write(&path, text).unwrap();
+        let mut s = Scenario::load(&path).unwrap();
+        s.integration.settle = 0.03;
+        s.integration.duration = 0.3;
+        let reduced = crate::sim::default_basis(&s).unwrap();
+        let integrator = Integrator::new(&s, &reduced, StepPlan::for_scenario(&s, 0.0));
+        assert_eq!(integrator.segments().len() > 1, drift);
+        let run = |stepping| integrator.run_stepped(0.0, false, stepping).unwrap();
+        let (modes, physical) = (run(Stepping::Modes), run(Stepping::Physical));
+        assert!(
+            modes.events.len() > 10,
+            "{} contact events",
+            modes.events.len()
+        );
+        let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        let series = |r: &RawOutput| -> Vec<Vec<f64>> {
+            r.probes.iter().chain(&r.rub_force).cloned().collect()
+        };
+        (series(&modes).iter().zip(&series(&physical)))
+            .map(|(a, b)| {
+                let difference: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
+                rms(&difference) / rms(b)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// At one speed the two forms are one scheme: the same response to
+    /// rounding. The physical form's acceleration, 4/h² (Δq − h q̇) − q̈,
+    /// carries the rounding of q amplified by 4/(ω h)², 4.5e5 for the
+    /// lowest mode (48 Hz) at this run's 9.8 µs step: 1e-9 is 10 × 2.2e-16
+    /// × 4/(ω h)² (measured 7.1e-10 on the casing x acceleration, ≤ 5e-12
+    /// on every other series).
+    #[test]
+    fn contact_modes_equal_the_physical_step_at_constant_speed() {
+        let difference = modes_against_physical(false);
+        assert!(difference < 1e-9, "{difference:e}");
+    }
+
+    /// Under a drift the modes are the linear part's, continued between
+    /// decompositions: their eigenvectors are those of a matrix within
+    /// O(ε²) of the segment's, ε² = `MIXING_SQUARED_PER_TOLERANCE` × the
+    /// speed tolerance = 1e-5 at the default, the bound here (measured
+    /// 1.0e-6 on the rotor x displacement, 8e-8 on the rub force).
+    #[test]
+    fn contact_modes_follow_the_physical_step_under_drift() {
+        let difference = modes_against_physical(true);
+        let bound = crate::sim::propagate::MIXING_SQUARED_PER_TOLERANCE
+            * crate::sim::scenario::DEFAULT_SPEED_TOLERANCE;
+        assert!(difference < bound, "{difference:e} against {bound:e}");
+    }
 }

@@ -3,6 +3,7 @@
 //! start and contact events.
 
 pub mod background;
+mod contact_modes;
 pub mod events;
 pub mod excitation;
 pub mod integrator;

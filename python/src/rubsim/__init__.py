@@ -10,5 +10,5 @@ imports torch), ``rubsim.reference`` (the whole-file reference reader).
 from .dataset import CLASSES, Dataset, Windows
 from .recording import Recording, truth_path
 
-__version__ = "0.6.0"
+__version__ = "0.7.0"
 __all__ = ["CLASSES", "Dataset", "Recording", "Windows", "truth_path"]
