@@ -80,7 +80,7 @@ pub(crate) struct ContactModes<'a> {
     /// (its direct part q̈ = … + u), else none.
     direct: Vec<Option<Vec<f64>>>,
     /// Λ's diagonal (rad²/s²), for the energy.
-    omega_sq: Vec<f64>,
+    omega_sq: &'a [f64],
     track_energy: bool,
     now: Option<Coefficients>,
     /// The folded modal state ζ.
@@ -98,7 +98,7 @@ impl<'a> ContactModes<'a> {
         h: f64,
         rows: Vec<&'a [f64]>,
         probes: Vec<Output>,
-        (omega_sq, track_energy): (&[f64], bool),
+        (omega_sq, track_energy): (&'a [f64], bool),
     ) -> ContactModes<'a> {
         let direct = (probes.iter())
             .map(|p| {
@@ -114,7 +114,7 @@ impl<'a> ContactModes<'a> {
             rows,
             probes,
             direct,
-            omega_sq: omega_sq.to_vec(),
+            omega_sq,
             track_energy,
             now: None,
             zeta: Vec::new(),
@@ -231,7 +231,9 @@ impl super::integrator::ContactResponse for ContactModes<'_> {
     }
 
     fn close(&mut self, forces: &[[f64; 2]]) {
-        self.forces = forces.iter().flatten().copied().collect();
+        for (stacked, f) in self.forces.iter_mut().zip(forces.iter().flatten()) {
+            *stacked = *f;
+        }
         let now = self
             .now
             .as_ref()
@@ -254,7 +256,7 @@ impl super::integrator::ContactResponse for ContactModes<'_> {
         };
         let (q, v) = (at(&c.displacement), at(&c.velocity));
         let kinetic: f64 = v.iter().map(|x| 0.5 * x * x).sum();
-        let strain: f64 = (q.iter().zip(&self.omega_sq))
+        let strain: f64 = (q.iter().zip(self.omega_sq))
             .map(|(x, w2)| 0.5 * w2 * x * x)
             .sum();
         kinetic + strain

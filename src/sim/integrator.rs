@@ -583,17 +583,20 @@ impl<'a> Integrator<'a> {
             max_newton_iterations: 0,
         };
         if !self.elements.is_empty() {
-            self.integrate_nonlinear(&mut out, &parts, (stepping, track_energy))?;
+            let probes = outputs[..self.probe_rows.len()].to_vec();
+            self.integrate_nonlinear(&mut out, &parts, probes, (stepping, track_energy))?;
         }
         Ok(out)
     }
 
     /// Integrates the response to the nonlinear forces from rest and adds
-    /// it to the probes of `out`; fills the rub force, events and energy.
+    /// it to the probes of `out` (`probes`: their outputs of the modal
+    /// state); fills the rub force, events and energy.
     fn integrate_nonlinear(
         &self,
         out: &mut RawOutput,
         lin: &[LinearPart],
+        probes: Vec<Output>,
         (stepping, track_energy): (Stepping, bool),
     ) -> Result<(), SimError> {
         if stepping == Stepping::Physical {
@@ -601,13 +604,6 @@ impl<'a> Integrator<'a> {
         }
         let rows = (self.elements.iter())
             .flat_map(|e| e.rel.iter().map(Vec::as_slice))
-            .collect();
-        let probes = (self.probe_rows.iter().zip(&self.scenario.outputs))
-            .map(|(row, p)| Output {
-                row: row.clone(),
-                quantity: p.quantity,
-                from: 0,
-            })
             .collect();
         let modes = ContactModes::new(
             ModeTrack::new(self.scenario, self.reduced),
